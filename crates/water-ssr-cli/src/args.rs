@@ -1,0 +1,98 @@
+//! Command-line options shared by the rendering subcommands.
+
+use clap::Args;
+use glam::Vec3;
+use water_ssr::{Camera, SsrSettings};
+
+/// Parses `x,y,z`.
+pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!("`{s}` is not three comma-separated numbers like 10,3,8"));
+    };
+    let num = |t: &str| t.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("`{t}` in `{s}` is not a finite number"));
+    Ok(Vec3::new(num(x)?, num(y)?, num(z)?))
+}
+
+/// Camera placement.
+#[derive(Args, Debug, Clone)]
+pub struct CameraArgs {
+    /// Eye position in metres, `x,y,z` [default: 10,3.2,8.5].
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Option<Vec3>,
+    /// Point looked at, `x,y,z` [default: 0,0.6,0].
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub target: Option<Vec3>,
+    /// Vertical field of view in degrees, 1..170 [default: 50].
+    #[arg(long)]
+    pub fov: Option<f32>,
+}
+
+impl CameraArgs {
+    /// The default camera with the given overrides, validated.
+    pub fn camera(&self) -> Result<Camera, water_ssr::SettingsError> {
+        let mut c = Camera::default();
+        c.eye = self.eye.unwrap_or(c.eye);
+        c.target = self.target.unwrap_or(c.target);
+        c.fov_y_deg = self.fov.unwrap_or(c.fov_y_deg);
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+/// SSR tracing options; unset ones keep the defaults.
+#[derive(Args, Debug, Clone)]
+pub struct SsrArgs {
+    /// Linear march steps, 1..4096 [default: 160].
+    #[arg(long)]
+    pub max_steps: Option<u32>,
+    /// March step length in view-space metres [default: 0.08].
+    #[arg(long)]
+    pub step_size: Option<f32>,
+    /// Hit threshold |z - d| < bias, metres [default: 0.12].
+    #[arg(long)]
+    pub bias: Option<f32>,
+    /// Binary-search refinement steps, 0..64 [default: 8].
+    #[arg(long)]
+    pub refine_steps: Option<u32>,
+    /// Threshold that ends the refinement, metres, at most --bias [default: 0.01].
+    #[arg(long)]
+    pub refine_bias: Option<f32>,
+    /// Turn screen-space reflections off (sky reflection only).
+    #[arg(long)]
+    pub no_ssr: bool,
+    /// Turn the binary-search refinement off.
+    #[arg(long)]
+    pub no_refine: bool,
+}
+
+impl SsrArgs {
+    /// The default settings with the given overrides, validated.
+    pub fn settings(&self) -> Result<SsrSettings, water_ssr::SettingsError> {
+        let d = SsrSettings::default();
+        let s = SsrSettings {
+            enabled: !self.no_ssr,
+            max_steps: self.max_steps.unwrap_or(d.max_steps),
+            step_size: self.step_size.unwrap_or(d.step_size),
+            bias: self.bias.unwrap_or(d.bias),
+            refine: !self.no_refine,
+            refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
+            refine_bias: self.refine_bias.unwrap_or(d.refine_bias),
+        };
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vec3_parsing() {
+        assert_eq!(parse_vec3("1, -2.5,3").unwrap(), Vec3::new(1.0, -2.5, 3.0));
+        assert!(parse_vec3("1,2").is_err());
+        assert!(parse_vec3("1,2,x").is_err());
+        assert!(parse_vec3("1,2,NaN").is_err());
+    }
+}

@@ -1,0 +1,100 @@
+//! `water-ssr render`: the scene to a PNG, headless, with per-pass GPU times per frame.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, OFFSCREEN_FORMAT};
+
+use crate::args::{CameraArgs, SsrArgs};
+use crate::output::{check_writable, write_png};
+use crate::UsageError;
+
+/// Options of `water-ssr render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// PNG file to write (refused if it exists, unless --force).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    pub force: bool,
+    /// Animation time of the (first) frame, seconds.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub time: f32,
+    /// Frames to render, 1/60 s apart; GPU times are printed per frame, the mean at the end.
+    /// The last frame is written.
+    #[arg(long, default_value_t = 1)]
+    pub frames: u32,
+    /// Flat water: every wave amplitude zero (a mirror).
+    #[arg(long)]
+    pub flat: bool,
+    #[command(flatten)]
+    pub camera: CameraArgs,
+    #[command(flatten)]
+    pub ssr: SsrArgs,
+}
+
+/// Runs `render`.
+pub fn run(a: RenderArgs) -> anyhow::Result<()> {
+    if a.width == 0 || a.height == 0 {
+        return Err(water_ssr::SizeError::Zero { width: a.width, height: a.height }.into());
+    }
+    if a.frames == 0 {
+        return Err(UsageError("--frames must be at least 1".into()).into());
+    }
+    if !a.time.is_finite() {
+        return Err(UsageError(format!("--time {} is not a finite number of seconds", a.time)).into());
+    }
+    check_writable(&a.out, a.force)?;
+    let camera = a.camera.camera()?;
+    let ssr = a.ssr.settings()?;
+    let mut scene = Scene::default();
+    if a.flat {
+        scene.water = scene.water.flat();
+    }
+
+    let ctx = GpuContext::new_headless().context("cannot start the GPU")?;
+    eprintln!("adapter: {}", ctx.adapter_name());
+    let size = (a.width, a.height);
+    let config = RendererConfig { size, output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let mut renderer = Renderer::new(&ctx, config, scene, ssr)?;
+    let target = Offscreen::new(&ctx.device, size)?;
+
+    let mut totals: Vec<Vec<f64>> = Vec::new();
+    for i in 0..a.frames {
+        let frame = FrameInput { camera, time: a.time + i as f32 / 60.0 };
+        match target.render(&ctx, &mut renderer, &frame)? {
+            Some(t) => {
+                let parts: Vec<String> = t.passes.iter().map(|(n, ms)| format!("{n} {ms:.3}")).collect();
+                println!("frame {:>4}/{}: {} | total {:.3} ms", i + 1, a.frames, parts.join(" "), t.total_ms());
+                totals.push(t.passes.iter().map(|p| p.1).chain([t.total_ms()]).collect());
+            }
+            None if i == 0 => eprintln!("this adapter has no timestamp queries: no GPU times"),
+            None => {}
+        }
+    }
+    if !totals.is_empty() {
+        print_summary(&totals);
+    }
+    let image = target.read(&ctx)?;
+    write_png(&a.out, image.width, image.height, &image.data, a.force)?;
+    if ctx.error_count() > 0 {
+        anyhow::bail!("{} wgpu validation error(s) were reported (see log)", ctx.error_count());
+    }
+    println!("wrote {} ({}x{})", a.out.display(), a.width, a.height);
+    Ok(())
+}
+
+fn print_summary(rows: &[Vec<f64>]) {
+    let names: Vec<&str> = water_ssr::PASS_NAMES.iter().copied().chain(["total"]).collect();
+    let n = rows.len() as f64;
+    let mean: Vec<String> = names.iter().enumerate().map(|(k, name)| format!("{name} {:.3}", rows.iter().map(|r| r[k]).sum::<f64>() / n)).collect();
+    println!("mean over {} frame(s), GPU ms: {}", rows.len(), mean.join(" | "));
+}

@@ -1,0 +1,67 @@
+// boat.wgsl: the opaque boat, drawn by the seed's passes 1 and 3.
+// Blinn-Phong (report, "Background": I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient,
+// two-sided because the open hull is seen from both sides. `vs_clip` draws the hull's
+// opening into the water-clip depth so that no water is drawn inside the boat.
+// Needs common.wgsl.
+
+struct Boat {
+    model: mat4x4<f32>,
+    normal_model: mat4x4<f32>,
+    // Applied after `model`, before projection: identity, or a reflection about the water
+    // plane for the planar-mirror ground truth. Lighting uses the unreflected point.
+    mirror: mat4x4<f32>,
+    lighting_eye: vec4<f32>,
+    // x: k_S, y: shininess m.
+    material: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> camera: Camera;
+@group(0) @binding(1) var<uniform> light: Light;
+@group(0) @binding(2) var<uniform> boat: Boat;
+
+struct VertexInput {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+};
+
+struct VertexOutput {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+};
+
+@vertex
+fn vs_main(in: VertexInput) -> VertexOutput {
+    let world = boat.model * vec4<f32>(in.position, 1.0);
+    var out: VertexOutput;
+    out.clip = camera.view_proj * (boat.mirror * world);
+    out.world = world.xyz;
+    out.normal = (boat.normal_model * vec4<f32>(in.normal, 0.0)).xyz;
+    out.color = in.color;
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
+    let v = normalize(boat.lighting_eye.xyz - in.world);
+    var n = normalize(in.normal);
+    if dot(n, v) < 0.0 {
+        n = -n;
+    }
+    let l = light.sun_dir.xyz;
+    let h = normalize(l + v);
+    let n_dot_l = dot(n, l);
+    let diffuse = in.color * (light.ambient.rgb + light.sun_color.rgb * max(n_dot_l, 0.0));
+    var specular = vec3<f32>(0.0);
+    if n_dot_l > 0.0 {
+        specular = light.sun_color.rgb * boat.material.x * pow(max(dot(n, h), 0.0), boat.material.y);
+    }
+    return vec4<f32>(diffuse + specular, 1.0);
+}
+
+@vertex
+fn vs_clip(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return camera.view_proj * (boat.model * vec4<f32>(position, 1.0));
+}

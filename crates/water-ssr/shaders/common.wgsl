@@ -1,0 +1,44 @@
+// common.wgsl: declarations shared by every pass.
+// Camera and light blocks (mirrored by `uniforms.rs`) and the conversions between NDC,
+// texture UV and view space that the seed's SSR needs (report, "Screen Space Reflections",
+// steps 2a and 2b). WebGPU's NDC has y up and depth in [0, 1]; texture UV has v down.
+
+struct Camera {
+    view: mat4x4<f32>,
+    proj: mat4x4<f32>,
+    view_proj: mat4x4<f32>,
+    inv_proj: mat4x4<f32>,
+    inv_view_proj: mat4x4<f32>,
+    // xyz: eye position; w: near plane distance.
+    eye: vec4<f32>,
+    // width, height, 1/width, 1/height in pixels.
+    viewport: vec4<f32>,
+};
+
+struct Light {
+    // xyz: unit vector toward the sun.
+    sun_dir: vec4<f32>,
+    // rgb: sun colour times intensity.
+    sun_color: vec4<f32>,
+    // rgb: ambient light.
+    ambient: vec4<f32>,
+};
+
+fn uv_from_ndc(ndc: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+}
+
+fn ndc_from_uv(uv: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
+}
+
+// View-space z of the surface stored with `depth` at `uv`: the inverse projection followed
+// by the perspective division (seed, step 2b).
+fn view_z_from_depth(inv_proj: mat4x4<f32>, uv: vec2<f32>, depth: f32) -> f32 {
+    let p = inv_proj * vec4<f32>(ndc_from_uv(uv), depth, 1.0);
+    return p.z / p.w;
+}
+
+fn inside_unit_square(uv: vec2<f32>) -> bool {
+    return all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
+}

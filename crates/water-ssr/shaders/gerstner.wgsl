@@ -1,0 +1,52 @@
+// gerstner.wgsl: a sum of Gerstner waves (Tessendorf 2001; GPU Gems 1, ch. 1, eq. 9) and
+// its exact normal, the cross product of the analytic partial derivatives. `waves.rs` is
+// the same formula on the CPU; keep the two identical.
+
+struct Wave {
+    // x, y: unit direction in XZ; z: amplitude A; w: wave number k.
+    dir_amp_k: vec4<f32>,
+    // x: angular frequency; y: steepness factor Q.
+    omega_q: vec4<f32>,
+};
+
+struct Water {
+    waves: array<Wave, 8>,
+    wave_count: u32,
+    time: f32,
+    reflectivity: f32,
+    shininess: f32,
+    // rgb: body colour; a: diffuse k_d.
+    color_diffuse: vec4<f32>,
+    // rgb: specular colour M_S; a: k_S.
+    specular: vec4<f32>,
+};
+
+fn gerstner_position(water: Water, xz: vec2<f32>) -> vec3<f32> {
+    var p = vec3<f32>(xz.x, 0.0, xz.y);
+    for (var i = 0u; i < water.wave_count; i++) {
+        let w = water.waves[i];
+        let theta = w.dir_amp_k.w * dot(w.dir_amp_k.xy, xz) - w.omega_q.x * water.time;
+        let c = cos(theta);
+        p.x += w.omega_q.y * w.dir_amp_k.z * w.dir_amp_k.x * c;
+        p.y += w.dir_amp_k.z * sin(theta);
+        p.z += w.omega_q.y * w.dir_amp_k.z * w.dir_amp_k.y * c;
+    }
+    return p;
+}
+
+fn gerstner_normal(water: Water, xz: vec2<f32>) -> vec3<f32> {
+    var dx = vec3<f32>(1.0, 0.0, 0.0);
+    var dz = vec3<f32>(0.0, 0.0, 1.0);
+    for (var i = 0u; i < water.wave_count; i++) {
+        let w = water.waves[i];
+        let d = w.dir_amp_k.xy;
+        let theta = w.dir_amp_k.w * dot(d, xz) - w.omega_q.x * water.time;
+        let s = sin(theta);
+        let c = cos(theta);
+        let wa = w.dir_amp_k.w * w.dir_amp_k.z;
+        let qs = w.omega_q.y * wa * s;
+        dx += vec3<f32>(-qs * d.x * d.x, wa * d.x * c, -qs * d.x * d.y);
+        dz += vec3<f32>(-qs * d.x * d.y, wa * d.y * c, -qs * d.y * d.y);
+    }
+    return normalize(cross(dz, dx));
+}

@@ -1,0 +1,297 @@
+//! User-facing settings: SSR tracing, water surface and lighting, sun, sky.
+//!
+//! Every struct has a `Default` that reproduces the seed report's scene and method, and a
+//! `validate()` that rejects values the GPU code cannot handle, naming the field. The
+//! corresponding GPU uniforms are built with `From<&Settings>` in [`crate::uniforms`].
+
+use crate::error::SettingsError;
+
+/// Most waves a water surface can sum; the uniform array in `gerstner.wgsl` has this length.
+pub const MAX_WAVES: usize = 8;
+
+/// Screen-space reflection tracing: the seed's view-space linear march with binary refinement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SsrSettings {
+    /// Trace reflections at all. Off: every reflection shows the sky (environment map only).
+    pub enabled: bool,
+    /// Linear march iterations per water pixel. Range 1..=4096. Cost: linear in this, one depth
+    /// fetch per step; the dominant cost of the water pass.
+    pub max_steps: u32,
+    /// Length of one march step along the reflected ray, in view-space metres. Range
+    /// (0, 100]. Reach is `max_steps * step_size`; larger steps skip thin geometry.
+    pub step_size: f32,
+    /// Hit threshold δ of the seed: a sample hits when `|z(x) - d(x_s)| < bias`, in metres.
+    /// Range (0, 100]. Too small: rays step over surfaces (holes); too large: false hits
+    /// behind silhouettes.
+    pub bias: f32,
+    /// Run the binary-search refinement after the first hit (the seed's Fig. 5).
+    pub refine: bool,
+    /// Refinement iterations, each halving the step. Range 0..=64. Cost: one depth fetch each.
+    pub refine_steps: u32,
+    /// Smaller threshold that ends the refinement early, in metres. Range (0, bias].
+    pub refine_bias: f32,
+}
+
+impl Default for SsrSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            max_steps: 160,
+            step_size: 0.08,
+            bias: 0.12,
+            refine: true,
+            refine_steps: 8,
+            refine_bias: 0.01,
+        }
+    }
+}
+
+impl SsrSettings {
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        int_range("ssr.max_steps", self.max_steps, 1, 4096)?;
+        positive("ssr.step_size", self.step_size, 100.0)?;
+        positive("ssr.bias", self.bias, 100.0)?;
+        int_range("ssr.refine_steps", self.refine_steps, 0, 64)?;
+        positive("ssr.refine_bias", self.refine_bias, self.bias)?;
+        Ok(())
+    }
+}
+
+/// One Gerstner wave (GPU Gems 1, ch. 1, eq. 9).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave {
+    /// Crest height above the mean level, in metres. Range [0, 10]; all zero = flat mirror.
+    pub amplitude: f32,
+    /// Crest-to-crest distance, in metres. Range (0, 10000].
+    pub wavelength: f32,
+    /// Travel direction in degrees, counter-clockwise from +X toward -Z as seen from above.
+    /// Any finite value.
+    pub direction_deg: f32,
+    /// Crest sharpness Q in [0, 1]: 0 = sine wave, 1 = cusps. Divided by the wave count so the
+    /// sum never loops over itself.
+    pub steepness: f32,
+    /// Phase speed in metres per second. Range [0, 1000]. Deep water: `sqrt(g L / 2π)`.
+    pub speed: f32,
+}
+
+impl Wave {
+    /// A wave whose speed follows deep-water dispersion, `c = sqrt(g λ / 2π)`.
+    pub fn deep_water(amplitude: f32, wavelength: f32, direction_deg: f32, steepness: f32) -> Self {
+        let speed = (9.81 * wavelength / std::f32::consts::TAU).sqrt();
+        Self { amplitude, wavelength, direction_deg, steepness, speed }
+    }
+
+    fn validate(&self, i: usize) -> Result<(), SettingsError> {
+        let f = |name: &str| format!("water.waves[{i}].{name}");
+        range(&f("amplitude"), self.amplitude, 0.0, 10.0)?;
+        positive(&f("wavelength"), self.wavelength, 10_000.0)?;
+        finite(&f("direction_deg"), self.direction_deg)?;
+        range(&f("steepness"), self.steepness, 0.0, 1.0)?;
+        range(&f("speed"), self.speed, 0.0, 1000.0)?;
+        Ok(())
+    }
+}
+
+/// The water surface: waves, tessellation and Blinn-Phong material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaterSettings {
+    /// The Gerstner waves summed, at most [`MAX_WAVES`]. Empty or all amplitudes zero: flat.
+    pub waves: Vec<Wave>,
+    /// Base (body) colour of the water, linear RGB in [0, 1].
+    pub color: [f32; 3],
+    /// Diffuse coefficient k_d of the Lambert term, in [0, 1].
+    pub diffuse: f32,
+    /// Specular coefficient k_S of the seed's `I_S = k_S M_S I_L (n·h)^m`, in [0, 10].
+    pub specular: f32,
+    /// Specular colour M_S, linear RGB in [0, 1].
+    pub specular_color: [f32; 3],
+    /// Blinn-Phong exponent m, in [1, 10000]. Higher = tighter sun glint.
+    pub shininess: f32,
+    /// Weight of the reflected colour (SSR hit or sky) added to the water, in [0, 1].
+    pub reflectivity: f32,
+    /// Grid cells per side of the water mesh, in [8, 2048]. Cost: `(n+1)^2` vertices each
+    /// running the wave sum; spacing grows with distance so the grid reaches `extent`.
+    pub grid_resolution: u32,
+    /// Half the side of the water grid, in metres, in [1, 100000]. Large enough to reach the
+    /// horizon of the default camera.
+    pub extent: f32,
+}
+
+impl Default for WaterSettings {
+    fn default() -> Self {
+        Self {
+            waves: vec![
+                Wave::deep_water(0.10, 9.0, 20.0, 0.45),
+                Wave::deep_water(0.06, 5.3, -35.0, 0.5),
+                Wave::deep_water(0.035, 3.1, 75.0, 0.55),
+                Wave::deep_water(0.02, 1.7, 140.0, 0.6),
+            ],
+            color: [0.02, 0.09, 0.13],
+            diffuse: 0.35,
+            specular: 1.0,
+            specular_color: [1.0, 1.0, 1.0],
+            shininess: 400.0,
+            reflectivity: 0.8,
+            grid_resolution: 512,
+            extent: 4000.0,
+        }
+    }
+}
+
+impl WaterSettings {
+    /// The same water with every wave amplitude set to zero: a flat mirror at y = 0.
+    pub fn flat(mut self) -> Self {
+        for w in &mut self.waves {
+            w.amplitude = 0.0;
+        }
+        self
+    }
+
+    /// Whether every wave is flat, so the surface is exactly the plane y = 0.
+    pub fn is_flat(&self) -> bool {
+        self.waves.iter().all(|w| w.amplitude == 0.0)
+    }
+
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        if self.waves.len() > MAX_WAVES {
+            return Err(SettingsError::new("water.waves", format!("{} waves", self.waves.len()), format!("at most {MAX_WAVES} waves")));
+        }
+        for (i, w) in self.waves.iter().enumerate() {
+            w.validate(i)?;
+        }
+        color("water.color", self.color)?;
+        range("water.diffuse", self.diffuse, 0.0, 1.0)?;
+        range("water.specular", self.specular, 0.0, 10.0)?;
+        color("water.specular_color", self.specular_color)?;
+        range("water.shininess", self.shininess, 1.0, 10_000.0)?;
+        range("water.reflectivity", self.reflectivity, 0.0, 1.0)?;
+        int_range("water.grid_resolution", self.grid_resolution, 8, 2048)?;
+        range("water.extent", self.extent, 1.0, 100_000.0)?;
+        Ok(())
+    }
+}
+
+/// The sun: a directional light.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SunSettings {
+    /// Compass angle of the sun in degrees, counter-clockwise from +X toward -Z. Any finite value.
+    pub azimuth_deg: f32,
+    /// Height of the sun above the horizon in degrees, in [-90, 90].
+    pub elevation_deg: f32,
+    /// Light colour, linear RGB in [0, 1].
+    pub color: [f32; 3],
+    /// Light intensity I_L, a multiplier on `color`, in [0, 100].
+    pub intensity: f32,
+}
+
+impl Default for SunSettings {
+    fn default() -> Self {
+        Self { azimuth_deg: 200.0, elevation_deg: 28.0, color: [1.0, 0.95, 0.85], intensity: 1.6 }
+    }
+}
+
+impl SunSettings {
+    /// Unit vector pointing from the scene toward the sun.
+    pub fn direction(&self) -> glam::Vec3 {
+        let (az, el) = (self.azimuth_deg.to_radians(), self.elevation_deg.to_radians());
+        glam::Vec3::new(el.cos() * az.cos(), el.sin(), -el.cos() * az.sin()).normalize()
+    }
+
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        finite("sun.azimuth_deg", self.azimuth_deg)?;
+        range("sun.elevation_deg", self.elevation_deg, -90.0, 90.0)?;
+        color("sun.color", self.color)?;
+        range("sun.intensity", self.intensity, 0.0, 100.0)?;
+        Ok(())
+    }
+}
+
+/// The procedural sky: a gradient with a horizon band and a sun disc, baked into a cube map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkySettings {
+    /// Colour straight up, linear RGB in [0, 1].
+    pub zenith: [f32; 3],
+    /// Colour at the horizon, linear RGB in [0, 1].
+    pub horizon: [f32; 3],
+    /// Colour below the horizon (seen only in reflections off steep waves), linear RGB in [0, 1].
+    pub ground: [f32; 3],
+    /// Angular radius of the sun disc, in degrees, in [0.05, 20].
+    pub sun_size_deg: f32,
+    /// Brightness of the sun disc relative to the sun colour, in [0, 1000].
+    pub sun_brightness: f32,
+    /// Ambient light on the boat and water as a fraction of the horizon colour, in [0, 4].
+    pub ambient: f32,
+    /// Cube face size in texels, in [4, 4096]. Cost: six faces baked once at start-up.
+    pub resolution: u32,
+}
+
+impl Default for SkySettings {
+    fn default() -> Self {
+        Self {
+            zenith: [0.10, 0.24, 0.55],
+            horizon: [0.62, 0.72, 0.82],
+            ground: [0.20, 0.24, 0.28],
+            sun_size_deg: 1.2,
+            sun_brightness: 12.0,
+            ambient: 0.55,
+            resolution: 256,
+        }
+    }
+}
+
+impl SkySettings {
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        color("sky.zenith", self.zenith)?;
+        color("sky.horizon", self.horizon)?;
+        color("sky.ground", self.ground)?;
+        range("sky.sun_size_deg", self.sun_size_deg, 0.05, 20.0)?;
+        range("sky.sun_brightness", self.sun_brightness, 0.0, 1000.0)?;
+        range("sky.ambient", self.ambient, 0.0, 4.0)?;
+        int_range("sky.resolution", self.resolution, 4, 4096)?;
+        Ok(())
+    }
+}
+
+fn finite(field: &str, v: f32) -> Result<(), SettingsError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SettingsError::new(field, v, "must be a finite number".into()))
+    }
+}
+
+fn range(field: &str, v: f32, lo: f32, hi: f32) -> Result<(), SettingsError> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(SettingsError { field: field.to_owned(), value: v.to_string(), allowed: format!("must be a finite number in [{lo}, {hi}]") })
+    }
+}
+
+fn positive(field: &str, v: f32, hi: f32) -> Result<(), SettingsError> {
+    if v.is_finite() && v > 0.0 && v <= hi {
+        Ok(())
+    } else {
+        Err(SettingsError::new(field, v, format!("must be a finite number in (0, {hi}]")))
+    }
+}
+
+fn int_range(field: &str, v: u32, lo: u32, hi: u32) -> Result<(), SettingsError> {
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(SettingsError { field: field.to_owned(), value: v.to_string(), allowed: format!("must be an integer in [{lo}, {hi}]") })
+    }
+}
+
+fn color(field: &str, c: [f32; 3]) -> Result<(), SettingsError> {
+    for (i, v) in c.into_iter().enumerate() {
+        range(&format!("{field}[{i}]"), v, 0.0, 1.0)?;
+    }
+    Ok(())
+}
+
