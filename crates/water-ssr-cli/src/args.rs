@@ -29,9 +29,9 @@ pub struct CameraArgs {
 }
 
 impl CameraArgs {
-    /// The default camera with the given overrides, validated.
-    pub fn camera(&self) -> Result<Camera, water_ssr::SettingsError> {
-        let mut c = Camera::default();
+    /// `base` with the given overrides, validated.
+    pub fn apply(&self, base: Camera) -> Result<Camera, water_ssr::SettingsError> {
+        let mut c = base;
         c.eye = self.eye.unwrap_or(c.eye);
         c.target = self.target.unwrap_or(c.target);
         c.fov_y_deg = self.fov.unwrap_or(c.fov_y_deg);
@@ -67,15 +67,14 @@ pub struct SsrArgs {
 }
 
 impl SsrArgs {
-    /// The default settings with the given overrides, validated.
-    pub fn settings(&self) -> Result<SsrSettings, water_ssr::SettingsError> {
-        let d = SsrSettings::default();
+    /// `d` with the given overrides, validated.
+    pub fn apply(&self, d: SsrSettings) -> Result<SsrSettings, water_ssr::SettingsError> {
         let s = SsrSettings {
-            enabled: !self.no_ssr,
+            enabled: d.enabled && !self.no_ssr,
             max_steps: self.max_steps.unwrap_or(d.max_steps),
             step_size: self.step_size.unwrap_or(d.step_size),
             bias: self.bias.unwrap_or(d.bias),
-            refine: !self.no_refine,
+            refine: d.refine && !self.no_refine,
             refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
             refine_bias: self.refine_bias.unwrap_or(d.refine_bias),
         };

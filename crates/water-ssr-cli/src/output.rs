@@ -38,9 +38,7 @@ pub fn write_file(path: &Path, bytes: &[u8], force: bool) -> anyhow::Result<()> 
 /// Encodes RGBA8 pixels as PNG and writes them to `path`.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8], force: bool) -> anyhow::Result<()> {
     let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png)
-        .write_image_data(width, height, rgba)
-        .context("PNG encoding failed")?;
+    image::codecs::png::PngEncoder::new(&mut png).write_image_data(width, height, rgba).context("PNG encoding failed")?;
     write_file(path, &png, force)
 }
 

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, OFFSCREEN_FORMAT};
+use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, OFFSCREEN_FORMAT};
 
 use crate::args::{CameraArgs, SsrArgs};
 use crate::output::{check_writable, write_png};
+use crate::scene_args::{ResolvedScene, SceneArgs};
 use crate::UsageError;
 
 /// Options of `water-ssr render`.
@@ -32,9 +33,8 @@ pub struct RenderArgs {
     /// The last frame is written.
     #[arg(long, default_value_t = 1)]
     pub frames: u32,
-    /// Flat water: every wave amplitude zero (a mirror).
-    #[arg(long)]
-    pub flat: bool,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     #[command(flatten)]
     pub camera: CameraArgs,
     #[command(flatten)]
@@ -53,12 +53,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
         return Err(UsageError(format!("--time {} is not a finite number of seconds", a.time)).into());
     }
     check_writable(&a.out, a.force)?;
-    let camera = a.camera.camera()?;
-    let ssr = a.ssr.settings()?;
-    let mut scene = Scene::default();
-    if a.flat {
-        scene.water = scene.water.flat();
-    }
+    let ResolvedScene { scene, camera, ssr } = a.scene.resolve(&a.camera, &a.ssr)?;
 
     let ctx = GpuContext::new_headless().context("cannot start the GPU")?;
     eprintln!("adapter: {}", ctx.adapter_name());
@@ -95,6 +90,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
 fn print_summary(rows: &[Vec<f64>]) {
     let names: Vec<&str> = water_ssr::PASS_NAMES.iter().copied().chain(["total"]).collect();
     let n = rows.len() as f64;
-    let mean: Vec<String> = names.iter().enumerate().map(|(k, name)| format!("{name} {:.3}", rows.iter().map(|r| r[k]).sum::<f64>() / n)).collect();
+    let mean: Vec<String> =
+        names.iter().enumerate().map(|(k, name)| format!("{name} {:.3}", rows.iter().map(|r| r[k]).sum::<f64>() / n)).collect();
     println!("mean over {} frame(s), GPU ms: {}", rows.len(), mean.join(" | "));
 }

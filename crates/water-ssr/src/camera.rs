@@ -28,11 +28,7 @@ impl Default for Camera {
 impl Camera {
     /// World-to-view matrix (right-handed, the camera looks down -Z).
     pub fn view(&self) -> Mat4 {
-        let up = if (self.target - self.eye).normalize_or_zero().cross(Vec3::Y).length_squared() < 1e-8 {
-            Vec3::Z
-        } else {
-            Vec3::Y
-        };
+        let up = if (self.target - self.eye).normalize_or_zero().cross(Vec3::Y).length_squared() < 1e-8 { Vec3::Z } else { Vec3::Y };
         glam::camera::rh::view::look_at_mat4(self.eye, self.target, up)
     }
 

@@ -143,7 +143,15 @@ impl Renderer {
         self.sky.prepare(&self.queue, &camera);
         self.water.prepare(
             &self.queue,
-            &WaterFrame { camera: &frame.camera, size: (w, h), time: frame.time, water: &scene.water, sun: &scene.sun, sky: &scene.sky, ssr: &self.ssr },
+            &WaterFrame {
+                camera: &frame.camera,
+                size: (w, h),
+                time: frame.time,
+                water: &scene.water,
+                sun: &scene.sun,
+                sky: &scene.sky,
+                ssr: &self.ssr,
+            },
         );
 
         let t = &self.targets;

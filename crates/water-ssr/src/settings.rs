@@ -34,15 +34,7 @@ pub struct SsrSettings {
 
 impl Default for SsrSettings {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            max_steps: 160,
-            step_size: 0.08,
-            bias: 0.12,
-            refine: true,
-            refine_steps: 8,
-            refine_bias: 0.01,
-        }
+        Self { enabled: true, max_steps: 160, step_size: 0.08, bias: 0.12, refine: true, refine_steps: 8, refine_bias: 0.01 }
     }
 }
 
@@ -294,4 +286,3 @@ fn color(field: &str, c: [f32; 3]) -> Result<(), SettingsError> {
     }
     Ok(())
 }
-

@@ -31,8 +31,11 @@ impl GpuTimer {
         }
         let count = 2 * names.len() as u32;
         let bytes = u64::from(count) * 8;
-        let queries = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("GpuTimer::queries"), ty: wgpu::QueryType::Timestamp, count });
-        let buffer = |label, usage| device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: bytes, usage, mapped_at_creation: false });
+        let queries =
+            device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("GpuTimer::queries"), ty: wgpu::QueryType::Timestamp, count });
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: bytes, usage, mapped_at_creation: false })
+        };
         let resolve = buffer("GpuTimer::resolve", wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC);
         let readback = buffer("GpuTimer::readback", wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
         Some(Self { names: names.to_vec(), queries, resolve, readback, period_ns: f64::from(queue.get_timestamp_period()) })

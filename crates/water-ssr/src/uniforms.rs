@@ -186,7 +186,10 @@ impl BoatUniform {
     /// about the plane y = h instead.
     pub fn new(model: Mat4, camera: &Camera, material: &crate::scene::BoatMaterial, mirror_plane: Option<f32>) -> Self {
         let (mirror, eye) = match mirror_plane {
-            Some(h) => (Mat4::from_translation(Vec3::Y * h) * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * Mat4::from_translation(-Vec3::Y * h), camera.mirrored(h).eye),
+            Some(h) => (
+                Mat4::from_translation(Vec3::Y * h) * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0)) * Mat4::from_translation(-Vec3::Y * h),
+                camera.mirrored(h).eye,
+            ),
             None => (Mat4::IDENTITY, camera.eye),
         };
         Self {

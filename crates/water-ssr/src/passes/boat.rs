@@ -81,7 +81,8 @@ impl BoatPass {
             immediate_size: 0,
         });
         let pipeline = |label: &str, format: Option<wgpu::TextureFormat>| {
-            let (vs, stride_attrs) = if format.is_some() { ("vs_main", &VERTEX_ATTRIBUTES[..]) } else { ("vs_clip", &VERTEX_ATTRIBUTES[..1]) };
+            let (vs, stride_attrs) =
+                if format.is_some() { ("vs_main", &VERTEX_ATTRIBUTES[..]) } else { ("vs_clip", &VERTEX_ATTRIBUTES[..1]) };
             let targets = [format.map(|f| wgpu::ColorTargetState { format: f, blend: None, write_mask: wgpu::ColorWrites::ALL })];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
@@ -131,19 +132,52 @@ impl BoatPass {
 
     /// Seed pass 1: clears `color` (Rgba16Float) to transparent black and `depth` to far,
     /// then draws the boat.
-    pub fn record_scene(&self, encoder: &mut wgpu::CommandEncoder, color: &wgpu::TextureView, depth: &wgpu::TextureView, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
-        self.record(encoder, "BoatPass::scene", &self.scene_pipeline, self.mesh.as_ref(), color_attachment(color, Some(wgpu::Color::TRANSPARENT)), depth_attachment(depth, true), timestamps);
+    pub fn record_scene(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        self.record(
+            encoder,
+            "BoatPass::scene",
+            &self.scene_pipeline,
+            self.mesh.as_ref(),
+            color_attachment(color, Some(wgpu::Color::TRANSPARENT)),
+            depth_attachment(depth, true),
+            timestamps,
+        );
     }
 
     /// Clears `depth` to far and draws the water-clip cap into it.
-    pub fn record_clip(&self, encoder: &mut wgpu::CommandEncoder, depth: &wgpu::TextureView, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+    pub fn record_clip(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        depth: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         self.record(encoder, "BoatPass::clip", &self.clip_pipeline, self.clip.as_ref(), None, depth_attachment(depth, true), timestamps);
     }
 
     /// Seed pass 3: draws the boat over the existing `color` (output format), depth-tested
     /// against the water's `depth`.
-    pub fn record_overlay(&self, encoder: &mut wgpu::CommandEncoder, color: &wgpu::TextureView, depth: &wgpu::TextureView, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
-        self.record(encoder, "BoatPass::overlay", &self.overlay_pipeline, self.mesh.as_ref(), color_attachment(color, None), depth_attachment(depth, false), timestamps);
+    pub fn record_overlay(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        self.record(
+            encoder,
+            "BoatPass::overlay",
+            &self.overlay_pipeline,
+            self.mesh.as_ref(),
+            color_attachment(color, None),
+            depth_attachment(depth, false),
+            timestamps,
+        );
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -19,7 +19,13 @@ pub struct SkyPass {
 
 impl SkyPass {
     /// Bakes the cube for `sky` and `sun`; the pass draws into `output_format`.
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, sky: &SkySettings, sun: &SunSettings, output_format: wgpu::TextureFormat) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        sky: &SkySettings,
+        sun: &SunSettings,
+        output_format: wgpu::TextureFormat,
+    ) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SkyPass::bind_group_layout"),
             entries: &[
@@ -44,7 +50,12 @@ impl SkyPass {
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("SkyPass::pipeline"),
             layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: None,
             multisample: wgpu::MultisampleState::default(),
@@ -78,7 +89,12 @@ impl SkyPass {
     }
 
     /// Clears `output` and fills it with the sky.
-    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, output: &wgpu::TextureView, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        output: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("SkyPass::pass"),
             color_attachments: &[color_attachment(output, Some(wgpu::Color::BLACK))],
@@ -118,7 +134,13 @@ fn bake(device: &wgpu::Device, queue: &wgpu::Queue, sky: &SkySettings, sun: &Sun
     })
 }
 
-fn bind(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, camera: &wgpu::Buffer, cube: &wgpu::TextureView, sampler: &wgpu::Sampler) -> wgpu::BindGroup {
+fn bind(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    camera: &wgpu::Buffer,
+    cube: &wgpu::TextureView,
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("SkyPass::bind_group"),
         layout,

@@ -86,7 +86,10 @@ impl WaterPass {
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("WaterPass::uniform_group"),
             layout: &uniform_layout,
-            entries: &std::array::from_fn::<_, 4, _>(|i| wgpu::BindGroupEntry { binding: i as u32, resource: uniforms[i].as_entire_binding() }),
+            entries: &std::array::from_fn::<_, 4, _>(|i| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: uniforms[i].as_entire_binding(),
+            }),
         });
         let float = wgpu::TextureSampleType::Float { filterable: true };
         let (d2, cube) = (wgpu::TextureViewDimension::D2, wgpu::TextureViewDimension::Cube);
@@ -127,14 +130,23 @@ impl WaterPass {
                 primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
                 depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
                 multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState { module: &module, entry_point: Some(entry), compilation_options: Default::default(), targets }),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets,
+                }),
                 multiview_mask: None,
                 cache: None,
             })
         };
         let mut pass = Self {
             pipeline: pipeline("WaterPass::pipeline", "fs_main", &[color(output_format)]),
-            debug_pipeline: pipeline("WaterPass::debug_pipeline", "fs_debug", &[color(output_format), color(DEBUG_FORMAT), color(DEBUG_FORMAT)]),
+            debug_pipeline: pipeline(
+                "WaterPass::debug_pipeline",
+                "fs_debug",
+                &[color(output_format), color(DEBUG_FORMAT), color(DEBUG_FORMAT)],
+            ),
             uniforms,
             uniform_group,
             input_layout,
@@ -152,7 +164,9 @@ impl WaterPass {
             return;
         }
         let grid = water_grid(water.grid_resolution, water.extent);
-        let init = |label: &str, contents: &[u8], usage| device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage });
+        let init = |label: &str, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
         let vertices = init("WaterPass::grid_vertices", bytemuck::cast_slice(&grid.positions), wgpu::BufferUsages::VERTEX);
         let indices = init("WaterPass::grid_indices", bytemuck::cast_slice(&grid.indices), wgpu::BufferUsages::INDEX);
         self.grid = Some((water.grid_resolution, water.extent, vertices, indices, grid.indices.len() as u32));
@@ -184,7 +198,13 @@ impl WaterPass {
     }
 
     /// Draws the water over `targets.color`.
-    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, bindings: &WaterBindings, targets: &WaterTargets<'_>, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bindings: &WaterBindings,
+        targets: &WaterTargets<'_>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let mut colors = vec![color_attachment(targets.color, None)];
         if let Some((reflection, aux)) = targets.debug {
             colors.push(color_attachment(reflection, Some(wgpu::Color::TRANSPARENT)));

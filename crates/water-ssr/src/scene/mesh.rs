@@ -42,10 +42,8 @@ impl Mesh {
     pub fn grid(&mut self, nu: u32, nv: u32, color: [f32; 3], f: impl Fn(f32, f32) -> Vec3) {
         let base = self.vertices.len() as u32;
         let (cols, rows) = (nu + 1, nv + 1);
-        let points: Vec<Vec3> = (0..rows)
-            .flat_map(|j| (0..cols).map(move |i| (i, j)))
-            .map(|(i, j)| f(i as f32 / nu as f32, j as f32 / nv as f32))
-            .collect();
+        let points: Vec<Vec3> =
+            (0..rows).flat_map(|j| (0..cols).map(move |i| (i, j))).map(|(i, j)| f(i as f32 / nu as f32, j as f32 / nv as f32)).collect();
         let mut normals = vec![Vec3::ZERO; points.len()];
         let mut indices = Vec::with_capacity((nu * nv * 6) as usize);
         for j in 0..nv {
@@ -92,7 +90,8 @@ impl Mesh {
 
     /// Appends an axis-aligned box with flat faces.
     pub fn cuboid(&mut self, lo: Vec3, hi: Vec3, color: [f32; 3]) {
-        let p = |x: bool, y: bool, z: bool| Vec3::new(if x { hi.x } else { lo.x }, if y { hi.y } else { lo.y }, if z { hi.z } else { lo.z });
+        let p =
+            |x: bool, y: bool, z: bool| Vec3::new(if x { hi.x } else { lo.x }, if y { hi.y } else { lo.y }, if z { hi.z } else { lo.z });
         let (f, t) = (false, true);
         self.quad(p(f, f, t), p(t, f, t), p(t, t, t), p(f, t, t), color);
         self.quad(p(t, f, f), p(f, f, f), p(f, t, f), p(t, t, f), color);
