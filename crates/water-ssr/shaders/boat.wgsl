@@ -11,7 +11,7 @@ struct Boat {
     // plane for the planar-mirror ground truth. Lighting uses the unreflected point.
     mirror: mat4x4<f32>,
     lighting_eye: vec4<f32>,
-    // x: k_S, y: shininess m.
+    // x: k_S, y: shininess m, z: 1 when drawing a mirror image, w: the mirror plane height.
     material: vec4<f32>,
 };
 
@@ -45,6 +45,11 @@ fn vs_main(in: VertexInput) -> VertexOutput {
 
 @fragment
 fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
+    // A mirror image shows only what lies above the mirror: the part under water has no
+    // reflection.
+    if boat.material.z > 0.5 && in.world.y < boat.material.w {
+        discard;
+    }
     let v = normalize(boat.lighting_eye.xyz - in.world);
     var n = normalize(in.normal);
     if dot(n, v) < 0.0 {

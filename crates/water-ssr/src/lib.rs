@@ -43,6 +43,7 @@
 pub mod camera;
 pub mod context;
 pub mod error;
+pub mod mirror;
 pub mod offscreen;
 pub mod passes;
 pub mod readback;

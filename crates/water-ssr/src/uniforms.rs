@@ -177,7 +177,7 @@ pub struct BoatUniform {
     pub mirror: [[f32; 4]; 4],
     /// Eye position used for the specular term (the mirrored eye for mirror images), w unused.
     pub lighting_eye: [f32; 4],
-    /// k_S, shininess, padding.
+    /// k_S, shininess, 1 for a mirror image (else 0), mirror plane height.
     pub material: [f32; 4],
 }
 
@@ -197,7 +197,7 @@ impl BoatUniform {
             normal_model: model.inverse().transpose().to_cols_array_2d(),
             mirror: mirror.to_cols_array_2d(),
             lighting_eye: eye.extend(1.0).to_array(),
-            material: [material.specular, material.shininess, 0.0, 0.0],
+            material: [material.specular, material.shininess, f32::from(u8::from(mirror_plane.is_some())), mirror_plane.unwrap_or(0.0)],
         }
     }
 }
