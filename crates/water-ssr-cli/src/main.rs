@@ -40,7 +40,10 @@ pub struct UsageError(pub String);
 
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
     let result = match cli.command {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::View(a)) => view::run(a),
@@ -59,6 +62,21 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// Help and version go to stdout as clap writes them; a usage error becomes one line on
+/// stderr (clap's first line and a pointer to `--help`) and exit code 2.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+        let _ = e.print();
+        return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+    }
+    let text = e.render().to_string();
+    let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    eprintln!("error: {first} (see `water-ssr --help`)");
+    ExitCode::from(2)
 }
 
 fn is_usage(e: &anyhow::Error) -> bool {

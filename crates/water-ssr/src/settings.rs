@@ -286,3 +286,84 @@ fn color(field: &str, c: [f32; 3]) -> Result<(), SettingsError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of<T>(r: Result<T, SettingsError>) -> String {
+        r.err().expect("must be refused").field
+    }
+
+    #[test]
+    fn defaults_are_valid() {
+        SsrSettings::default().validate().unwrap();
+        WaterSettings::default().validate().unwrap();
+        WaterSettings::default().flat().validate().unwrap();
+        SunSettings::default().validate().unwrap();
+        SkySettings::default().validate().unwrap();
+    }
+
+    #[test]
+    fn ssr_rejects_each_kind_of_bad_value_naming_the_field() {
+        let d = SsrSettings::default();
+        let cases = [
+            (SsrSettings { step_size: f32::NAN, ..d.clone() }, "ssr.step_size"),
+            (SsrSettings { step_size: f32::INFINITY, ..d.clone() }, "ssr.step_size"),
+            (SsrSettings { step_size: 0.0, ..d.clone() }, "ssr.step_size"),
+            (SsrSettings { step_size: -0.1, ..d.clone() }, "ssr.step_size"),
+            (SsrSettings { max_steps: 0, ..d.clone() }, "ssr.max_steps"),
+            (SsrSettings { max_steps: 5000, ..d.clone() }, "ssr.max_steps"),
+            (SsrSettings { bias: f32::NEG_INFINITY, ..d.clone() }, "ssr.bias"),
+            (SsrSettings { bias: 0.0, ..d.clone() }, "ssr.bias"),
+            (SsrSettings { refine_steps: 65, ..d.clone() }, "ssr.refine_steps"),
+            (SsrSettings { refine_bias: d.bias * 2.0, ..d.clone() }, "ssr.refine_bias"),
+            (SsrSettings { refine_bias: f32::NAN, ..d.clone() }, "ssr.refine_bias"),
+        ];
+        for (s, field) in cases {
+            let err = s.validate().unwrap_err();
+            assert_eq!(err.field, field, "{s:?}");
+            assert!(err.to_string().contains(field) && !err.allowed.is_empty(), "{err}");
+        }
+    }
+
+    #[test]
+    fn water_rejects_bad_waves_and_materials() {
+        let d = WaterSettings::default();
+        let mut w = d.clone();
+        w.waves[2].wavelength = 0.0;
+        assert_eq!(field_of(w.validate()), "water.waves[2].wavelength");
+        let mut w = d.clone();
+        w.waves[0].amplitude = -1.0;
+        assert_eq!(field_of(w.validate()), "water.waves[0].amplitude");
+        let mut w = d.clone();
+        w.waves[1].steepness = 1.5;
+        assert_eq!(field_of(w.validate()), "water.waves[1].steepness");
+        let mut w = d.clone();
+        w.waves[3].direction_deg = f32::NAN;
+        assert_eq!(field_of(w.validate()), "water.waves[3].direction_deg");
+        let mut w = d.clone();
+        w.waves = vec![Wave::deep_water(0.1, 3.0, 0.0, 0.5); MAX_WAVES + 1];
+        assert_eq!(field_of(w.validate()), "water.waves");
+        assert_eq!(field_of(WaterSettings { color: [0.1, 1.2, 0.0], ..d.clone() }.validate()), "water.color[1]");
+        assert_eq!(field_of(WaterSettings { reflectivity: f32::INFINITY, ..d.clone() }.validate()), "water.reflectivity");
+        assert_eq!(field_of(WaterSettings { shininess: 0.0, ..d.clone() }.validate()), "water.shininess");
+        assert_eq!(field_of(WaterSettings { grid_resolution: 4, ..d.clone() }.validate()), "water.grid_resolution");
+        assert_eq!(field_of(WaterSettings { extent: f32::NAN, ..d }.validate()), "water.extent");
+    }
+
+    #[test]
+    fn sun_sky_and_camera_reject_bad_values() {
+        assert_eq!(field_of(SunSettings { elevation_deg: 91.0, ..Default::default() }.validate()), "sun.elevation_deg");
+        assert_eq!(field_of(SunSettings { intensity: -1.0, ..Default::default() }.validate()), "sun.intensity");
+        assert_eq!(field_of(SunSettings { azimuth_deg: f32::INFINITY, ..Default::default() }.validate()), "sun.azimuth_deg");
+        assert_eq!(field_of(SkySettings { resolution: 0, ..Default::default() }.validate()), "sky.resolution");
+        assert_eq!(field_of(SkySettings { zenith: [f32::NAN, 0.0, 0.0], ..Default::default() }.validate()), "sky.zenith[0]");
+        let c = crate::Camera::default();
+        assert_eq!(field_of(crate::Camera { target: c.eye, ..c }.validate()), "camera.target");
+        assert_eq!(field_of(crate::Camera { eye: glam::Vec3::NAN, ..c }.validate()), "camera.eye");
+        assert_eq!(field_of(crate::Camera { fov_y_deg: 0.0, ..c }.validate()), "camera.fov_y_deg");
+        assert_eq!(field_of(crate::Camera { near: 0.0, ..c }.validate()), "camera.near");
+        assert_eq!(field_of(crate::Camera { far: 0.05, ..c }.validate()), "camera.far");
+    }
+}

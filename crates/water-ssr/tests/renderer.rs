@@ -1,0 +1,72 @@
+//! The renderer's life cycle: several sizes in turn, refusal of a zero size, settings
+//! changes, validation cleanliness.
+
+mod common;
+
+use common::context;
+use water_ssr::{Camera, FrameInput, Offscreen, Renderer, RendererConfig, Scene, SizeError, SsrSettings, OFFSCREEN_FORMAT};
+
+fn frame() -> FrameInput {
+    FrameInput { camera: Camera::default(), time: 1.5 }
+}
+
+#[test]
+fn one_renderer_renders_at_three_sizes_in_turn() {
+    let ctx = context();
+    let config = RendererConfig { size: (96, 64), output_format: OFFSCREEN_FORMAT, debug_outputs: true };
+    let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
+    let textures = renderer.live_target_textures();
+    for size in [(96, 64), (200, 120), (64, 160)] {
+        let target = Offscreen::new(&ctx.device, size).unwrap();
+        target.render(&ctx, &mut renderer, &frame()).unwrap();
+        assert_eq!(renderer.size(), size);
+        let image = target.read(&ctx).unwrap();
+        assert_eq!((image.width, image.height), size);
+        let (reflection, _) = water_ssr::offscreen::read_debug(&ctx, &renderer).unwrap().unwrap();
+        assert_eq!((reflection.width, reflection.height), size, "debug targets follow the size");
+        // The sky fills the top row and the water the bottom row at the default camera.
+        let (top, bottom) = (image.pixel(size.0 / 2, 0), image.pixel(size.0 / 2, size.1 - 1));
+        assert!(top[2] > top[0] && bottom[2] > bottom[0], "sky and water are blue: {top:?} {bottom:?}");
+        assert_eq!(renderer.live_target_textures(), textures, "old targets are dropped");
+    }
+    common::assert_clean(&ctx);
+}
+
+#[test]
+fn a_zero_size_is_refused_with_a_typed_error() {
+    let ctx = context();
+    let config = RendererConfig { size: (64, 48), output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
+    for size in [(0, 48), (64, 0), (0, 0)] {
+        assert_eq!(renderer.resize(size), Err(SizeError::Zero { width: size.0, height: size.1 }));
+        assert_eq!(renderer.size(), (64, 48), "a refused resize leaves the renderer as it was");
+        assert!(matches!(Offscreen::new(&ctx.device, size), Err(SizeError::Zero { .. })));
+    }
+    let too_big = ctx.device.limits().max_texture_dimension_2d + 1;
+    assert!(matches!(renderer.resize((too_big, 4)), Err(SizeError::TooLarge { .. })));
+    let config = RendererConfig { size: (0, 10), ..config };
+    let err = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).err().expect("zero size refused");
+    assert!(err.to_string().contains("0x10"), "{err}");
+    // Still renders after the refusals.
+    let target = Offscreen::new(&ctx.device, (64, 48)).unwrap();
+    target.render(&ctx, &mut renderer, &frame()).unwrap();
+    common::assert_clean(&ctx);
+}
+
+#[test]
+fn invalid_settings_are_refused_by_the_renderer() {
+    let ctx = context();
+    let config = RendererConfig { size: (32, 32), output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let bad = SsrSettings { step_size: f32::NAN, ..SsrSettings::default() };
+    let err = Renderer::new(&ctx, config, Scene::default(), bad.clone()).err().expect("refused");
+    assert!(err.to_string().contains("ssr.step_size"), "{err}");
+    let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
+    assert_eq!(renderer.set_ssr(bad).unwrap_err().field, "ssr.step_size");
+    let mut water = Scene::default().water;
+    water.waves[1].wavelength = 0.0;
+    assert_eq!(renderer.set_water(water).unwrap_err().field, "water.waves[1].wavelength");
+    let mut scene = Scene::default();
+    scene.boat = water_ssr::Mesh::default();
+    assert!(matches!(Renderer::new(&ctx, config, scene, SsrSettings::default()), Err(water_ssr::RendererError::EmptyMesh)));
+    common::assert_clean(&ctx);
+}
