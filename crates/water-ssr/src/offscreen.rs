@@ -60,9 +60,11 @@ impl Offscreen {
     }
 }
 
-/// The water pass's debug outputs of the last frame: `(reflection, aux)`, see
-/// [`crate::targets::DebugTargets`]. `None` unless the renderer was made with debug outputs.
-pub fn read_debug(ctx: &GpuContext, renderer: &Renderer) -> Result<Option<(Image<f32>, Image<f32>)>, ReadbackError> {
+/// The water pass's debug outputs: `(reflection, aux)`, see [`crate::targets::DebugTargets`].
+pub type DebugImages = (Image<f32>, Image<f32>);
+
+/// The debug outputs of the last frame; `None` unless the renderer was made with them.
+pub fn read_debug(ctx: &GpuContext, renderer: &Renderer) -> Result<Option<DebugImages>, ReadbackError> {
     let Some(debug) = &renderer.targets().debug else { return Ok(None) };
     let reflection = read_rgba16f(&ctx.device, &ctx.queue, &debug.reflection.texture)?;
     let aux = read_rgba16f(&ctx.device, &ctx.queue, &debug.aux.texture)?;

@@ -65,8 +65,7 @@ fn invalid_settings_are_refused_by_the_renderer() {
     let mut water = Scene::default().water;
     water.waves[1].wavelength = 0.0;
     assert_eq!(renderer.set_water(water).unwrap_err().field, "water.waves[1].wavelength");
-    let mut scene = Scene::default();
-    scene.boat = water_ssr::Mesh::default();
+    let scene = Scene { boat: water_ssr::Mesh::default(), ..Scene::default() };
     assert!(matches!(Renderer::new(&ctx, config, scene, SsrSettings::default()), Err(water_ssr::RendererError::EmptyMesh)));
     common::assert_clean(&ctx);
 }
