@@ -24,7 +24,7 @@ pub struct CameraArgs {
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     pub target: Option<Vec3>,
     /// Vertical field of view in degrees, 1..170 [default: 50].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub fov: Option<f32>,
 }
 
@@ -44,19 +44,19 @@ impl CameraArgs {
 #[derive(Args, Debug, Clone)]
 pub struct SsrArgs {
     /// Linear march steps, 1..4096 [default: 160].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub max_steps: Option<u32>,
     /// March step length in view-space metres [default: 0.08].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub step_size: Option<f32>,
     /// Hit threshold |z - d| < bias, metres [default: 0.12].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub bias: Option<f32>,
     /// Binary-search refinement steps, 0..64 [default: 8].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub refine_steps: Option<u32>,
     /// Threshold that ends the refinement, metres, at most --bias [default: 0.01].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub refine_bias: Option<f32>,
     /// Turn screen-space reflections off (sky reflection only).
     #[arg(long)]

@@ -64,8 +64,9 @@ fn never_overwrites_without_force() {
 fn bad_input_gives_one_clear_error_and_exit_code_2() {
     let dir = temp_dir("cli_bad");
     let out = dir.join("x.png");
-    let cases: [(&[&str], &str); 8] = [
-        (&["--width", "0"], "0x96"),
+    let zero = bin().args(["render", "--width", "0", "--height", "96", "--out"]).arg(&out).output().unwrap();
+    assert_usage_error(&zero, "0x96");
+    let cases: [(&[&str], &str); 7] = [
         (&["--bogus"], "--bogus"),
         (&["--step-size", "-1"], "ssr.step_size"),
         (&["--step-size", "abc"], "abc"),
