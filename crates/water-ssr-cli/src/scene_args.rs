@@ -1,11 +1,16 @@
-//! Where the scene comes from: the embedded default, optionally changed by flags. Every
-//! rendering subcommand flattens [`SceneArgs`], [`CameraArgs`] and [`SsrArgs`] and calls
-//! [`SceneArgs::resolve`], so they all accept the same options.
+//! Where the scene comes from: the embedded default or a `--scene` file, optionally with a
+//! `--model` boat, then changed by flags. Every rendering subcommand flattens [`SceneArgs`],
+//! [`CameraArgs`] and [`SsrArgs`] and calls [`SceneArgs::resolve`], so they all accept the
+//! same options and draw the same model.
+
+use std::path::PathBuf;
 
 use clap::Args;
 use water_ssr::{Camera, Scene, SsrSettings};
+use water_ssr_assets::{load_model, load_scene_file, Limits, ModelOptions, SceneSpec, UpAxis};
 
 use crate::args::{CameraArgs, SsrArgs};
+use crate::UsageError;
 
 /// Scene options.
 #[derive(Args, Debug, Clone, Default)]
@@ -13,6 +18,20 @@ pub struct SceneArgs {
     /// Flat water: every wave amplitude zero (a mirror).
     #[arg(long)]
     pub flat: bool,
+    /// Scene file (TOML; `water-ssr scene --print-default` writes a starting point). The
+    /// camera and SSR flags override its values.
+    #[arg(long, value_name = "FILE.toml")]
+    pub scene: Option<PathBuf>,
+    /// Your own boat instead of the built-in one: glTF 2.0 (.gltf, .glb) or OBJ (with its
+    /// MTL). It is placed to float; what was chosen is printed. Overrides the scene file's.
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// Model units to metres, e.g. 0.01 for centimetres [default: fit the model's length to 6 m].
+    #[arg(long, value_name = "F")]
+    pub scale: Option<f32>,
+    /// The model's up axis [default: y, glTF's convention].
+    #[arg(long, value_name = "y|z")]
+    pub up: Option<UpAxis>,
 }
 
 /// A scene with the camera and SSR settings to render it with.
@@ -27,12 +46,53 @@ pub struct ResolvedScene {
 }
 
 impl SceneArgs {
-    /// Builds the scene, then applies the camera and SSR flags on top.
+    /// Loads the scene file, then the model, then applies the camera and SSR flags on top of
+    /// the scene file's values. Every problem with the user's files is a [`UsageError`].
     pub fn resolve(&self, camera: &CameraArgs, ssr: &SsrArgs) -> anyhow::Result<ResolvedScene> {
-        let mut scene = Scene::default();
+        let spec = match &self.scene {
+            Some(path) => load_scene_file(path).map_err(|e| UsageError(e.to_string()))?,
+            None => SceneSpec::default(),
+        };
+        let mut scene = spec.scene;
+        self.load_model(spec.model.unwrap_or_default(), &mut scene)?;
         if self.flat {
             scene.water = scene.water.flat();
         }
-        Ok(ResolvedScene { scene, camera: camera.apply(Camera::default())?, ssr: ssr.apply(SsrSettings::default())? })
+        Ok(ResolvedScene { scene, camera: camera.apply(spec.camera)?, ssr: ssr.apply(spec.ssr)? })
+    }
+
+    /// Puts the `--model` (or the scene file's model) into `scene`, reporting the placement.
+    fn load_model(&self, from_file: water_ssr_assets::ModelSpec, scene: &mut Scene) -> Result<(), UsageError> {
+        let Some(path) = self.model.clone().or(from_file.path) else {
+            if self.scale.is_some() || self.up.is_some() {
+                return Err(UsageError("--scale and --up need a model: give --model FILE or a [model] path in the --scene file".into()));
+            }
+            return Ok(());
+        };
+        let options = ModelOptions {
+            scale: self.scale.or(from_file.scale),
+            up: self.up.or(from_file.up),
+            draft: from_file.draft,
+            limits: Limits::default(),
+        };
+        let model = load_model(&path, &options).map_err(|e| match (&self.model, &self.scene) {
+            (None, Some(scene)) => UsageError(format!("{e} (the [model] of {})", scene.display())),
+            _ => UsageError(e.to_string()),
+        })?;
+        for w in &model.warnings {
+            eprintln!("warning: {}: {w}", path.display());
+        }
+        let s = model.stats;
+        eprintln!(
+            "model {}: {} triangles, {} vertices, {} part(s), {} texture(s) baked into vertex colours",
+            path.display(),
+            s.triangles,
+            s.vertices,
+            s.parts,
+            s.textures
+        );
+        eprintln!("placement: {}", model.placement);
+        model.apply_to(scene);
+        Ok(())
     }
 }

@@ -1,0 +1,183 @@
+//! # water-ssr-assets
+//!
+//! The user's own content for the water-ssr renderer: boats loaded from glTF 2.0 (`.gltf`
+//! with external or embedded buffers, `.glb`) and Wavefront OBJ (with its MTL when present),
+//! placed to float on the water, and scenes described in TOML files. Everything a user can
+//! hand in is checked and refused with one line naming the file and the problem; nothing
+//! here panics on bad input (the loaders are fuzzed, see `fuzz/`).
+//!
+//! ```no_run
+//! use water_ssr_assets::{load_model, load_scene_file, ModelOptions};
+//!
+//! let spec = load_scene_file("scenes/calm-dawn.toml".as_ref())?;
+//! let mut scene = spec.scene.clone();
+//! let model = load_model("boat.glb".as_ref(), &ModelOptions::default())?;
+//! eprintln!("{}", model.placement);
+//! model.apply_to(&mut scene);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## Limitations
+//! - The renderer has no texture sampling on the boat: a base-colour texture is **baked into
+//!   the vertex colours**, sampled (bilinear, with the sampler's wrap modes) at each vertex's
+//!   texture coordinate. Detail finer than the mesh's vertex spacing is lost; a coarse mesh
+//!   with a detailed texture shows only its average colours.
+//! - Materials keep only the base colour (glTF `baseColorFactor` × texture × `COLOR_0`, OBJ
+//!   `Kd` × `map_Kd`); metallic-roughness, normal maps, emission and transparency are ignored.
+//!   The boat's Blinn-Phong constants come from the scene (`[boat]` in a scene file).
+//! - Skins, morph targets and animations are ignored (the bind pose is drawn). Point and
+//!   line primitives are skipped with a warning. Required glTF extensions are refused (Draco,
+//!   meshopt, quantization, texture transforms...): none is supported.
+//! - A loaded model has no water clip (see [`water_ssr::Scene::water_clip`]): an open hull
+//!   shows water inside it. Close the hull's top in the model to avoid that.
+//! - Sizes are bounded by [`Limits`], checked from the file's headers before the data are
+//!   allocated.
+
+mod accessor;
+mod error;
+mod geometry;
+mod gltf_load;
+mod obj_load;
+mod place;
+mod read;
+pub mod scene_file;
+mod texture;
+
+use std::path::Path;
+
+pub use error::{ModelError, ModelErrorKind, SceneFileError, SceneFileErrorKind};
+pub use place::{Placement, UpAxis, DRAFT_FRACTION, FIT_LENGTH};
+pub use scene_file::{default_scene_toml, load_scene_file, parse_scene_str, ModelSpec, SceneSpec};
+
+/// Size limits on what a model may contain. Every limit is checked from the declared sizes
+/// (glTF accessor counts and buffer lengths, OBJ face lines, image headers) before the data
+/// are read or decoded, so an over-limit file is refused without allocating for it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Largest model, buffer, material or image file, in bytes. Default 256 MiB.
+    pub max_file_bytes: u64,
+    /// Most triangles in the whole model, every instance of a glTF mesh counted. Default 2 million.
+    pub max_triangles: u64,
+    /// Most vertices read, over all primitives and instances. Default 4 million.
+    pub max_vertices: u64,
+    /// Most pixels in one texture image. Default 4096 × 4096 = 16 777 216.
+    pub max_texture_pixels: u64,
+    /// Most pixels over all texture images. Default 4 × 4096 × 4096.
+    pub max_total_texture_pixels: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_file_bytes: 256 << 20,
+            max_triangles: 2_000_000,
+            max_vertices: 4_000_000,
+            max_texture_pixels: 4096 * 4096,
+            max_total_texture_pixels: 4 * 4096 * 4096,
+        }
+    }
+}
+
+/// How a model is loaded and placed. `None` fields are chosen automatically (see
+/// [`Placement`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModelOptions {
+    /// Uniform scale from model units to metres; default: fit the longest horizontal side to
+    /// [`FIT_LENGTH`] metres.
+    pub scale: Option<f32>,
+    /// Which model axis points up; default [`UpAxis::Y`] (glTF's convention, and what most
+    /// OBJ exporters write).
+    pub up: Option<UpAxis>,
+    /// How deep the bottom of the model sits below the water, metres; default
+    /// [`DRAFT_FRACTION`] of the placed length, at most half the placed height.
+    pub draft: Option<f32>,
+    /// Size limits.
+    pub limits: Limits,
+}
+
+/// What a model file contained.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ModelStats {
+    /// Triangles in the final mesh.
+    pub triangles: usize,
+    /// Vertices in the final mesh.
+    pub vertices: usize,
+    /// glTF primitive instances or OBJ objects that contributed triangles.
+    pub parts: usize,
+    /// Base-colour textures baked into vertex colours.
+    pub textures: usize,
+}
+
+/// A model loaded, validated and placed to float: its waterline is y = 0.
+#[derive(Debug, Clone)]
+pub struct LoadedModel {
+    /// The boat mesh in object space, in metres, bottom `placement.draft` below y = 0.
+    pub mesh: water_ssr::Mesh,
+    /// Where the boat samples the waves: bow, stern, both sides and the centre of its footprint.
+    pub float_points: Vec<glam::Vec3>,
+    /// The scale, axis and draft chosen.
+    pub placement: Placement,
+    /// Counts, for reporting.
+    pub stats: ModelStats,
+    /// Things ignored or missing that did not stop the load (a missing MTL file, skipped line
+    /// primitives...), one sentence each.
+    pub warnings: Vec<String>,
+}
+
+impl LoadedModel {
+    /// Puts this model in `scene` as the boat. The water clip is emptied: the embedded boat's
+    /// clip belongs to its hull, and none can be derived from an arbitrary model.
+    pub fn apply_to(self, scene: &mut water_ssr::Scene) {
+        scene.boat = self.mesh;
+        scene.water_clip = water_ssr::Mesh::default();
+        scene.float_points = self.float_points;
+    }
+}
+
+/// The model formats understood, chosen by file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// glTF 2.0, JSON (`.gltf`) or binary (`.glb`); the content decides which.
+    Gltf,
+    /// Wavefront OBJ (`.obj`).
+    Obj,
+}
+
+impl ModelFormat {
+    /// The format for `path`'s extension, if it is one of `.gltf`, `.glb`, `.obj`.
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "gltf" | "glb" => Some(Self::Gltf),
+            "obj" => Some(Self::Obj),
+            _ => None,
+        }
+    }
+}
+
+/// Loads a boat from a glTF or OBJ file, checks it and places it to float.
+pub fn load_model(path: &Path, options: &ModelOptions) -> Result<LoadedModel, ModelError> {
+    let err = |kind| ModelError { path: path.to_owned(), kind };
+    let format = ModelFormat::from_path(path).ok_or_else(|| {
+        err(ModelErrorKind::UnknownFormat(path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default()))
+    })?;
+    let bytes = read::read_limited(path, options.limits.max_file_bytes).map_err(err)?;
+    load_model_bytes(&bytes, format, path, options)
+}
+
+/// Loads a model from bytes already in memory. `path` names the model in messages, and its
+/// folder is where external buffers, MTL files and images are looked for.
+pub fn load_model_bytes(bytes: &[u8], format: ModelFormat, path: &Path, options: &ModelOptions) -> Result<LoadedModel, ModelError> {
+    let err = |kind| ModelError { path: path.to_owned(), kind };
+    let base = path.parent().unwrap_or(Path::new(""));
+    let raw = match format {
+        ModelFormat::Gltf => gltf_load::load(bytes, base, &options.limits),
+        ModelFormat::Obj => obj_load::load(bytes, base, &options.limits),
+    }
+    .map_err(err)?;
+    let stats =
+        ModelStats { triangles: raw.mesh.triangle_count(), vertices: raw.mesh.vertices.len(), parts: raw.parts, textures: raw.textures };
+    let (mesh, placement) = place::place(raw.mesh, options).map_err(err)?;
+    let float_points = place::float_points(&mesh);
+    Ok(LoadedModel { mesh, float_points, placement, stats, warnings: raw.warnings })
+}

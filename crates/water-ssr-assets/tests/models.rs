@@ -1,0 +1,192 @@
+//! Good models (tests/data/models, made by tests/data/generate.py): the same skiff as GLB,
+//! as .gltf with an external buffer and image, and as .gltf with data URIs; the same hull as
+//! a Z-up centimetre OBJ with an MTL, and without its MTL.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use water_ssr::{Mesh, Vertex};
+use water_ssr_assets::{load_model, LoadedModel, ModelOptions, UpAxis, FIT_LENGTH};
+
+fn models() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/models")
+}
+
+/// Scale 1 and a draft equal to the keel depth: model coordinates are kept (the footprint
+/// is already centred), so the file's own numbers can be checked.
+fn as_authored() -> ModelOptions {
+    ModelOptions { scale: Some(1.0), draft: Some(0.8), ..Default::default() }
+}
+
+fn load(name: &str, options: &ModelOptions) -> LoadedModel {
+    load_model(&models().join(name), options).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn srgb(c: [u8; 3]) -> Vec3 {
+    Vec3::from(c.map(|v| {
+        let s = v as f32 / 255.0;
+        if s <= 0.04045 {
+            s / 12.92
+        } else {
+            ((s + 0.055) / 1.055).powf(2.4)
+        }
+    }))
+}
+
+const RED: [u8; 3] = [170, 30, 25];
+const BLUE: [u8; 3] = [40, 60, 160];
+const CABIN: [f32; 3] = [0.8, 0.8, 0.75];
+const MAST: [f32; 3] = [0.3, 0.2, 0.1];
+const DECK: [f32; 3] = [0.45, 0.28, 0.12];
+
+fn with_color(mesh: &Mesh, color: [f32; 3]) -> Vec<Vertex> {
+    mesh.vertices.iter().filter(|v| v.color == color).copied().collect()
+}
+
+fn bounds(vs: &[Vertex]) -> (Vec3, Vec3) {
+    vs.iter().map(|v| Vec3::from(v.position)).fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(p), hi.max(p)))
+}
+
+#[test]
+fn glb_external_and_embedded_gltf_give_the_same_mesh() {
+    let glb = load("skiff.glb", &ModelOptions::default());
+    for name in ["skiff.gltf", "skiff-embedded.gltf"] {
+        let other = load(name, &ModelOptions::default());
+        assert_eq!(other.mesh, glb.mesh, "{name} differs from skiff.glb");
+        assert_eq!(other.stats, glb.stats);
+    }
+    // Hull + deck, cabin, mast: 4 primitives, 1 texture.
+    assert_eq!((glb.stats.parts, glb.stats.textures), (4, 1));
+    assert!(glb.warnings.is_empty(), "{:?}", glb.warnings);
+}
+
+#[test]
+fn node_transforms_place_the_cabin() {
+    let m = load("skiff.glb", &as_authored());
+    // Unit cube [-0.5, 0.5] x [0, 1] x [-0.5, 0.5], scaled (0.9, 0.7, 1.2), turned 90 degrees
+    // about +Y ((x, z) -> (z, -x)), moved by (-0.6, 0.2, 0).
+    let (lo, hi) = bounds(&with_color(&m.mesh, CABIN));
+    assert!((lo - Vec3::new(-1.2, 0.2, -0.45)).abs().max_element() < 1e-5, "cabin min {lo}");
+    assert!((hi - Vec3::new(0.0, 0.9, 0.45)).abs().max_element() < 1e-5, "cabin max {hi}");
+    // The mast node has a matrix: translation (0.5, 0.2, 0).
+    let (lo, hi) = bounds(&with_color(&m.mesh, MAST));
+    assert!((lo - Vec3::new(0.46, 0.2, -0.04)).abs().max_element() < 1e-5 && (hi.y - 2.6).abs() < 1e-5, "mast {lo} {hi}");
+}
+
+/// Every triangle of `color` has normals perpendicular to its edges, up to sign.
+fn assert_face_normals(mesh: &Mesh, color: [f32; 3]) -> usize {
+    let mut n = 0;
+    for tri in mesh.indices.chunks_exact(3) {
+        let v = [tri[0], tri[1], tri[2]].map(|i| mesh.vertices[i as usize]);
+        if v[0].color != color {
+            continue;
+        }
+        let p = v.map(|v| Vec3::from(v.position));
+        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+        for vert in v {
+            let normal = Vec3::from(vert.normal);
+            assert!((normal.length() - 1.0).abs() < 1e-5);
+            assert!(normal.dot(face).abs() > 0.9999, "normal {normal} is not the face normal {face}");
+        }
+        n += 1;
+    }
+    n
+}
+
+#[test]
+fn normals_are_transformed_or_generated() {
+    let m = load("skiff.glb", &as_authored());
+    // The cabin's normals come from the file through a non-uniform scale: the inverse
+    // transpose keeps them perpendicular to the faces.
+    assert_eq!(assert_face_normals(&m.mesh, CABIN), 12);
+    // The mast has no normals: flat ones are generated, three vertices per triangle.
+    assert_eq!(assert_face_normals(&m.mesh, MAST), 12);
+    assert_eq!(with_color(&m.mesh, MAST).len(), 36);
+}
+
+fn hull_colors_at_keel_and_sheer(m: &LoadedModel) -> (Vec3, Vec3) {
+    // The keel line is the lowest part of the hull; the texture's bottom rows are red there.
+    let (lo, _) = m.mesh.bounds().unwrap();
+    let keel = m.mesh.vertices.iter().find(|v| (v.position[1] - lo.y).abs() < 1e-4).unwrap();
+    // The bow's sheer is the highest hull point; the texture's top rows are blue there.
+    let hull = m.mesh.vertices.iter().filter(|v| ![CABIN, MAST, DECK].contains(&v.color));
+    let bow = hull.max_by(|a, b| a.position[1].total_cmp(&b.position[1])).unwrap();
+    (Vec3::from(keel.color), Vec3::from(bow.color))
+}
+
+#[test]
+fn base_colour_texture_is_baked_into_vertex_colours() {
+    let m = load("skiff.glb", &as_authored());
+    let (keel, sheer) = hull_colors_at_keel_and_sheer(&m);
+    assert!((keel - srgb(RED)).abs().max_element() < 1e-5, "keel {keel} vs red {}", srgb(RED));
+    assert!((sheer - srgb(BLUE)).abs().max_element() < 1e-5, "sheer {sheer} vs blue {}", srgb(BLUE));
+    // The deck's base-colour factor, untextured.
+    assert!(m.mesh.vertices.iter().any(|v| v.color == DECK));
+}
+
+#[test]
+fn default_placement_floats_the_model() {
+    let m = load("skiff.glb", &ModelOptions::default());
+    let (lo, hi) = m.mesh.bounds().unwrap();
+    let p = m.placement;
+    // The 4 m long skiff is fitted to 6 m.
+    assert!((p.scale - FIT_LENGTH / 4.0).abs() < 1e-4 && !p.scale_given, "{p}");
+    assert!(((hi.x - lo.x).max(hi.z - lo.z) - FIT_LENGTH).abs() < 1e-4);
+    assert!((lo.y + p.draft).abs() < 1e-5 && p.draft > 0.0, "bottom {} draft {}", lo.y, p.draft);
+    assert!((0.5 * (lo.x + hi.x)).abs() < 1e-5 && (0.5 * (lo.z + hi.z)).abs() < 1e-5, "footprint not centred");
+    assert_eq!(m.float_points.len(), 5);
+    assert!(m.float_points.iter().all(|f| f.y == 0.0 && f.x > lo.x && f.x < hi.x && f.z > lo.z && f.z < hi.z));
+    let text = p.to_string();
+    assert!(text.contains("scale 1.5") && text.contains("--scale") && text.contains("up axis +Y"), "{text}");
+}
+
+#[test]
+fn obj_with_mtl_matches_the_gltf_hull() {
+    // The OBJ is the skiff's hull and deck, Z up, in centimetres.
+    let obj = load("dinghy.obj", &ModelOptions { up: Some(UpAxis::Z), scale: Some(0.01), draft: Some(0.8), ..Default::default() });
+    assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
+    let gltf = load("skiff.glb", &as_authored());
+    let hull: Vec<Vertex> = gltf.mesh.vertices.iter().filter(|v| v.color != CABIN && v.color != MAST).copied().collect();
+    let ((a_lo, a_hi), (b_lo, b_hi)) = (obj.mesh.bounds().unwrap(), bounds(&hull));
+    assert!(
+        (a_lo - b_lo).abs().max_element() < 1e-3 && (a_hi - b_hi).abs().max_element() < 1e-3,
+        "OBJ {a_lo}..{a_hi} vs glTF hull {b_lo}..{b_hi}"
+    );
+    assert_eq!(obj.mesh.triangle_count(), gltf.mesh.triangle_count() - 24);
+    let (keel, sheer) = hull_colors_at_keel_and_sheer(&obj);
+    assert!((keel - srgb(RED)).abs().max_element() < 1e-5, "keel {keel}");
+    assert!((sheer - srgb(BLUE)).abs().max_element() < 1e-5, "sheer {sheer}");
+    assert_eq!(obj.stats.textures, 1);
+}
+
+#[test]
+fn obj_without_its_mtl_loads_grey_with_a_warning() {
+    let m = load("dinghy-no-mtl.obj", &ModelOptions { up: Some(UpAxis::Z), ..Default::default() });
+    assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
+    assert!(m.warnings[0].contains("missing.mtl") && m.warnings[0].contains("without its materials"), "{}", m.warnings[0]);
+    assert!(m.mesh.vertices.iter().all(|v| v.color == [0.7; 3]));
+    assert!(m.mesh.triangle_count() > 0);
+}
+
+#[test]
+fn z_up_is_an_override_not_a_guess() {
+    // Read as Y-up, the Z-up dinghy lies on its side: its "height" is its beam.
+    let wrong = load("dinghy.obj", &ModelOptions { scale: Some(0.01), ..Default::default() });
+    let right = load("dinghy.obj", &ModelOptions { scale: Some(0.01), up: Some(UpAxis::Z), ..Default::default() });
+    let size = |m: &LoadedModel| m.placement.size;
+    assert!((size(&wrong).y - 1.6).abs() < 1e-3, "{}", size(&wrong));
+    assert!((size(&right).y - 1.15).abs() < 1e-3 && (size(&right).z - 1.6).abs() < 1e-3, "{}", size(&right));
+    assert_eq!((wrong.placement.up, wrong.placement.up_given), (UpAxis::Y, false));
+}
+
+#[test]
+fn a_loaded_model_replaces_the_boat_and_its_clip() {
+    let mut scene = water_ssr::Scene::default();
+    let m = load("skiff.glb", &ModelOptions::default());
+    let mesh = m.mesh.clone();
+    m.apply_to(&mut scene);
+    assert_eq!(scene.boat, mesh);
+    assert!(scene.water_clip.vertices.is_empty());
+    assert_eq!(scene.float_points.len(), 5);
+    scene.validate().unwrap();
+}
