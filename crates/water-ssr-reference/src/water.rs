@@ -1,0 +1,135 @@
+//! The water surface exactly as the GPU rasterises it.
+//!
+//! The GPU draws [`water_ssr::scene::water_grid`], each rest vertex displaced by
+//! [`waves::displace`] at time `t`, as flat triangles; the fragment shader evaluates
+//! [`waves::normal`] at the perspective-correctly interpolated rest position. Here the same
+//! displaced triangles are ray traced, and the rest position is interpolated with the hit's
+//! barycentric weights (perspective-correct interpolation on the GPU is exactly the 3D
+//! barycentric interpolation), so both evaluate the normal at the same rest position.
+//! Only triangles that touch the view frustum are kept; the others cannot be seen by a
+//! primary ray. Flat water is the plane y = 0 over the grid's square, exactly.
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use water_ssr::scene::water_grid;
+use water_ssr::waves::{self, WaveTerm};
+use water_ssr::WaterSettings;
+
+use crate::triangles::{Triangles, TrianglesError};
+
+/// A primary ray's intersection with the water.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaterHit {
+    /// Distance along the ray.
+    pub t: f32,
+    /// World position of the hit.
+    pub position: Vec3,
+    /// The undisplaced grid position (XZ) the GPU would interpolate at this point.
+    pub rest: Vec2,
+}
+
+/// The water at one instant, ready for ray casts.
+pub enum WaterSurface {
+    /// All waves flat: the plane y = 0 inside `|x|, |z| <= extent`.
+    Flat {
+        /// Half the side of the grid.
+        extent: f32,
+    },
+    /// The displaced grid triangles that touch the view frustum.
+    Displaced {
+        /// Triangles and BVH; `None` when no triangle is in view.
+        triangles: Option<Box<Triangles>>,
+        /// Rest position of every grid vertex.
+        rest: Vec<Vec2>,
+    },
+}
+
+impl WaterSurface {
+    /// The surface of `water` at time `t`, keeping what the camera with `view_proj` can see.
+    pub fn new(water: &WaterSettings, t: f32, view_proj: Mat4) -> Result<Self, TrianglesError> {
+        if water.is_flat() {
+            return Ok(Self::Flat { extent: water.extent });
+        }
+        let grid = water_grid(water.grid_resolution, water.extent);
+        let terms: Vec<WaveTerm> = waves::wave_terms(&water.waves);
+        let positions: Vec<Vec3> = grid.positions.iter().map(|&r| waves::displace(&terms, r, t)).collect();
+        let outcodes: Vec<u8> = positions.iter().map(|&p| outcode(view_proj * p.extend(1.0))).collect();
+        let visible: Vec<u32> = grid
+            .indices
+            .chunks_exact(3)
+            .filter(|tri| tri.iter().fold(0x3f, |acc, &i| acc & outcodes[i as usize]) == 0)
+            .flatten()
+            .copied()
+            .collect();
+        let triangles = Triangles::new("water", positions, &visible)?.map(Box::new);
+        Ok(Self::Displaced { triangles, rest: grid.positions })
+    }
+
+    /// Number of triangles traced (0 for the exact plane).
+    pub fn triangle_count(&self) -> usize {
+        match self {
+            Self::Flat { .. } => 0,
+            Self::Displaced { triangles, .. } => triangles.as_ref().map_or(0, |t| t.len()),
+        }
+    }
+
+    /// The closest hit with `0 <= t < max_t` along `origin + t * dir`.
+    pub fn cast(&self, origin: Vec3, dir: Vec3, max_t: f32) -> Option<WaterHit> {
+        match self {
+            Self::Flat { extent } => {
+                let t = -origin.y / dir.y;
+                let p = origin + dir * t;
+                let inside = p.x.abs() <= *extent && p.z.abs() <= *extent;
+                (t.is_finite() && t >= 0.0 && t < max_t && inside).then(|| WaterHit { t, position: p, rest: Vec2::new(p.x, p.z) })
+            }
+            Self::Displaced { triangles, rest } => {
+                let hit = triangles.as_ref()?.cast(origin, dir, max_t)?;
+                let [a, b, c] = triangles.as_ref()?.triangle(hit.triangle).map(|i| rest[i as usize]);
+                let w = hit.barycentric;
+                Some(WaterHit { t: hit.t, position: origin + dir * hit.t, rest: a * w.x + b * w.y + c * w.z })
+            }
+        }
+    }
+}
+
+/// Bits for the clip-space half-spaces a point lies outside of: left, right, bottom, top,
+/// near (WebGPU z < 0), far. A triangle whose three vertices share a bit is invisible.
+fn outcode(c: Vec4) -> u8 {
+    u8::from(c.x < -c.w)
+        | u8::from(c.x > c.w) << 1
+        | u8::from(c.y < -c.w) << 2
+        | u8::from(c.y > c.w) << 3
+        | u8::from(c.z < 0.0) << 4
+        | u8::from(c.z > c.w) << 5
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use water_ssr::Camera;
+
+    #[test]
+    fn displaced_hits_lie_on_the_wave_surface() {
+        let water = WaterSettings::default();
+        let camera = Camera::default();
+        let view_proj = camera.projection(16.0 / 9.0) * camera.view();
+        let surface = WaterSurface::new(&water, 1.0, view_proj).unwrap();
+        let full = (water.grid_resolution * water.grid_resolution * 2) as usize;
+        assert!(surface.triangle_count() > 0 && surface.triangle_count() < full, "culling kept {}", surface.triangle_count());
+        let terms = waves::wave_terms(&water.waves);
+        let dir = (camera.target - camera.eye).normalize();
+        let down = (dir - Vec3::Y * 0.3).normalize();
+        let hit = surface.cast(camera.eye, down, f32::MAX).expect("a ray aimed down hits the water");
+        // The interpolated rest position displaces to (nearly) the hit: the grid is fine here.
+        let on_surface = waves::displace(&terms, hit.rest, 1.0);
+        assert!(on_surface.distance(hit.position) < 0.01, "{on_surface} vs {}", hit.position);
+    }
+
+    #[test]
+    fn flat_water_is_the_bounded_plane() {
+        let s = WaterSurface::Flat { extent: 10.0 };
+        let hit = s.cast(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.6, -0.8, 0.0), f32::MAX).unwrap();
+        assert!((hit.t - 2.5).abs() < 1e-6 && hit.position.y.abs() < 1e-6);
+        assert!(s.cast(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.6, 0.8, 0.0), f32::MAX).is_none());
+        assert!(s.cast(Vec3::new(0.0, 2.0, 0.0), Vec3::new(0.999, -0.0447, 0.0).normalize(), f32::MAX).is_none(), "past the extent");
+    }
+}
