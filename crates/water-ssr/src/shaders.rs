@@ -12,6 +12,9 @@ pub const SKY: &str = include_str!("../shaders/sky.wgsl");
 /// The water + SSR pass.
 pub const WATER: &str = include_str!("../shaders/water.wgsl");
 
+/// The debug-view pass.
+pub const DEBUG_VIEW: &str = include_str!("../shaders/debug_view.wgsl");
+
 /// Complete module source of the boat pass.
 pub fn boat_module() -> String {
     [COMMON, BOAT].concat()
@@ -27,7 +30,12 @@ pub fn water_module() -> String {
     [COMMON, GERSTNER, WATER].concat()
 }
 
+/// Complete module source of the debug-view pass.
+pub fn debug_view_module() -> String {
+    [COMMON, DEBUG_VIEW].concat()
+}
+
 /// Every complete module, with its name, for validation.
 pub fn all_modules() -> Vec<(&'static str, String)> {
-    vec![("boat", boat_module()), ("sky", sky_module()), ("water", water_module())]
+    vec![("boat", boat_module()), ("sky", sky_module()), ("water", water_module()), ("debug_view", debug_view_module())]
 }

@@ -2,6 +2,7 @@
 //! records into a caller's encoder and texture views.
 
 pub mod boat;
+pub mod debug_view;
 pub mod sky;
 pub mod water;
 

@@ -1,0 +1,371 @@
+//! The viewer's state and its input handling: window, GPU, egui, scene, camera and panel.
+//! Drawing a frame is in [`super::frame`]; the overlays in [`super::overlay`].
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use anyhow::Context;
+use glam::Vec3;
+use water_ssr::passes::debug_view::DebugView;
+use water_ssr::GpuContext;
+use winit::dpi::{LogicalSize, PhysicalSize};
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::ActiveEventLoop;
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::Window;
+
+use super::camera::{CameraController, CameraMode};
+use super::frame::Report;
+use super::keys::{self, Action};
+use super::panel::PanelState;
+use super::scene::SceneView;
+use super::stats::FrameStats;
+use super::surface::WindowSurface;
+use super::{no_display, ViewArgs};
+use crate::scene_args::ResolvedScene;
+
+/// What the event loop should do after an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Keep running.
+    Continue,
+    /// Close the viewer (successfully).
+    Exit,
+}
+
+/// A mouse drag in progress.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Drag {
+    Rotate,
+    Pan,
+    /// The A/B divider.
+    Divider,
+}
+
+/// Keyboard and mouse state between events.
+#[derive(Debug, Default)]
+pub(super) struct Input {
+    held: Vec<KeyCode>,
+    pub(super) shift: bool,
+    drag: Option<Drag>,
+    cursor: Option<(f64, f64)>,
+}
+
+impl Input {
+    /// The fly direction of the held keys (x right, y up, z forward).
+    pub(super) fn fly_direction(&self) -> Vec3 {
+        self.held.iter().filter_map(|k| keys::fly_direction(*k)).sum()
+    }
+}
+
+/// Non-interactive runs: `--frames`, `--screenshot` and the test hooks.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Script {
+    pub frames: Option<u32>,
+    pub screenshot: Option<PathBuf>,
+    pub force: bool,
+    pub resize_storm: Option<u32>,
+    pub stats: Option<PathBuf>,
+    pub lose_device_after: Option<u32>,
+}
+
+/// The running viewer.
+pub struct Viewer {
+    // Dropped in this order: the surface before the window it presents to.
+    pub(super) surface: WindowSurface,
+    pub(super) egui_renderer: egui_wgpu::Renderer,
+    pub(super) scene: SceneView,
+    pub(super) ctx: GpuContext,
+    pub(super) window: Arc<Window>,
+    pub(super) egui_ctx: egui::Context,
+    pub(super) egui_state: egui_winit::State,
+    pub(super) panel: PanelState,
+    pub(super) camera: CameraController,
+    pub(super) input: Input,
+    pub(super) stats: FrameStats,
+    pub(super) lost: Arc<Mutex<Option<String>>>,
+    pub(super) last_frame: Option<Instant>,
+    /// The area egui leaves for the 3D view, in points.
+    pub(super) central: egui::Rect,
+    /// The 3D viewport in window pixels: x, y, width, height.
+    pub(super) viewport: [u32; 4],
+    /// The window size before the resize-storm test hook.
+    pub(super) storm_start: Option<PhysicalSize<u32>>,
+    /// A message shown over the scene for a few seconds.
+    pub(super) status: Option<(String, Instant)>,
+    pub(super) screenshot_requested: bool,
+    pub(super) occluded: bool,
+    pub(super) script: Script,
+    pub(super) report: Report,
+}
+
+impl Viewer {
+    /// Opens the window and sets up the GPU, egui and the scene.
+    pub fn new(event_loop: &ActiveEventLoop, args: &ViewArgs, resolved: ResolvedScene) -> anyhow::Result<Self> {
+        let attributes = Window::default_attributes()
+            .with_title("water-ssr")
+            .with_inner_size(LogicalSize::new(f64::from(args.width), f64::from(args.height)));
+        let window =
+            Arc::new(event_loop.create_window(attributes).map_err(|e| no_display(&format!("the window could not be created ({e})")))?);
+        let display = Box::new(event_loop.owned_display_handle());
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(display));
+        let surface = instance.create_surface(window.clone()).context("cannot create a GPU surface for the window")?;
+        let ctx = GpuContext::with_instance(instance, Some(&surface)).context("cannot start the GPU")?;
+        eprintln!("adapter: {}", ctx.adapter_name());
+        let lost = watch_device_loss(&ctx.device);
+        let surface = WindowSurface::new(&ctx, window.clone(), surface, !args.no_vsync)?;
+
+        let egui_ctx = egui::Context::default();
+        let max_texture = ctx.device.limits().max_texture_dimension_2d as usize;
+        let egui_state = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            window.theme(),
+            Some(max_texture),
+        );
+        let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, surface.format(), egui_wgpu::RendererOptions::default());
+
+        let ResolvedScene { scene, camera, ssr } = resolved;
+        let mut panel = PanelState::new(&scene, ssr.clone(), camera.fov_y_deg);
+        panel.time = args.time;
+        panel.paused = args.paused;
+        panel.view = args.debug_view;
+        panel.visible = !args.hide_panel;
+        panel.vsync = !args.no_vsync;
+        panel.render_scale = args.render_scale;
+        if let Some(preset) = args.split {
+            panel.split = true;
+            panel.ssr_b = preset.apply(&ssr);
+        }
+        let size = window.inner_size();
+        let scene = SceneView::new(&ctx, surface.scene_format(), scene, ssr, (size.width.max(1), size.height.max(1)))?;
+        let script = Script {
+            frames: args.frames,
+            screenshot: args.screenshot.clone(),
+            force: args.force,
+            resize_storm: args.resize_storm,
+            stats: args.stats.clone(),
+            lose_device_after: args.lose_device_after,
+        };
+        Ok(Self {
+            surface,
+            egui_renderer,
+            scene,
+            ctx,
+            window,
+            egui_ctx,
+            egui_state,
+            panel,
+            camera: CameraController::new(camera),
+            input: Input::default(),
+            stats: FrameStats::default(),
+            lost,
+            last_frame: None,
+            central: egui::Rect::NOTHING,
+            viewport: [0; 4],
+            storm_start: None,
+            status: None,
+            screenshot_requested: false,
+            occluded: false,
+            script,
+            report: Report::default(),
+        })
+    }
+
+    /// Handles one window event.
+    pub fn on_window_event(&mut self, event: &WindowEvent) -> anyhow::Result<Flow> {
+        let response = self.egui_state.on_window_event(&self.window, event);
+        match event {
+            WindowEvent::CloseRequested => return Ok(Flow::Exit),
+            WindowEvent::Resized(size) => self.resize(*size),
+            WindowEvent::Occluded(hidden) => self.occluded = *hidden,
+            WindowEvent::Focused(false) => {
+                self.input.held.clear();
+                self.input.drag = None;
+            }
+            WindowEvent::ModifiersChanged(m) => self.input.shift = m.state().shift_key(),
+            WindowEvent::KeyboardInput { event, .. } => {
+                let PhysicalKey::Code(code) = event.physical_key else { return Ok(Flow::Continue) };
+                // While a text field has the focus, keys are typing, not shortcuts.
+                if self.egui_ctx.text_edit_focused() {
+                    return Ok(Flow::Continue);
+                }
+                return Ok(self.on_key(code, event.state == ElementState::Pressed, event.repeat));
+            }
+            WindowEvent::MouseInput { state, button, .. } => self.on_mouse_button(*state, *button, response.consumed),
+            WindowEvent::CursorMoved { position, .. } => self.on_cursor((position.x, position.y)),
+            WindowEvent::CursorLeft { .. } => self.input.cursor = None,
+            WindowEvent::MouseWheel { delta, .. } if !response.consumed => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => *y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 50.0,
+                };
+                self.camera.zoom(steps);
+            }
+            WindowEvent::RedrawRequested => return self.redraw(),
+            _ => {}
+        }
+        Ok(Flow::Continue)
+    }
+
+    /// Asks for the next frame unless the window cannot show one.
+    pub fn about_to_wait(&self, event_loop: &ActiveEventLoop) {
+        let (w, h) = self.surface.size();
+        let storm = self.storm_pending();
+        if storm || (w > 0 && h > 0 && !self.occluded) {
+            self.window.request_redraw();
+            event_loop.set_control_flow(winit::event_loop::ControlFlow::Wait);
+        } else {
+            // Minimised or hidden: poll now and then rather than spin.
+            let later = Instant::now() + std::time::Duration::from_millis(100);
+            event_loop.set_control_flow(winit::event_loop::ControlFlow::WaitUntil(later));
+        }
+    }
+
+    /// Follows a new window size; zero (minimised) stops drawing until it has an area again.
+    pub(super) fn resize(&mut self, size: PhysicalSize<u32>) {
+        self.report.resize_events += 1;
+        if size.width == 0 || size.height == 0 {
+            self.report.zero_size_events += 1;
+        }
+        self.surface.resize(&self.ctx.device, (size.width, size.height));
+    }
+
+    fn on_key(&mut self, code: KeyCode, pressed: bool, repeat: bool) -> Flow {
+        if keys::fly_direction(code).is_some() {
+            self.input.held.retain(|k| *k != code);
+            if pressed {
+                self.input.held.push(code);
+            }
+            return Flow::Continue;
+        }
+        if !pressed || repeat {
+            return Flow::Continue;
+        }
+        match keys::action_for(code) {
+            // Esc first closes what is open (a menu, the help), as elsewhere; then it quits.
+            Some(Action::Quit) if egui::Popup::is_any_open(&self.egui_ctx) => Flow::Continue,
+            Some(Action::Quit) if self.panel.help => {
+                self.panel.help = false;
+                Flow::Continue
+            }
+            Some(action) => self.apply(action),
+            None => Flow::Continue,
+        }
+    }
+
+    pub(super) fn apply(&mut self, action: Action) -> Flow {
+        let p = &mut self.panel;
+        match action {
+            Action::Help => p.help = !p.help,
+            Action::TogglePanel => p.visible = !p.visible,
+            Action::Quit => return Flow::Exit,
+            Action::Screenshot => self.screenshot_requested = true,
+            Action::ToggleFly => self.camera.toggle_mode(),
+            Action::ResetCamera => {
+                self.camera.reset();
+                p.fov = self.camera.fov_y_deg();
+            }
+            Action::ToggleVsync => p.vsync = !p.vsync,
+            Action::TogglePause => p.paused = !p.paused,
+            Action::ToggleSplit => p.split = !p.split,
+            Action::DebugView(i) => p.view = DebugView::ALL.get(i).copied().unwrap_or_default(),
+        }
+        Flow::Continue
+    }
+
+    fn on_mouse_button(&mut self, state: ElementState, button: MouseButton, consumed: bool) {
+        match state {
+            ElementState::Pressed if !consumed && self.input.drag.is_none() => {
+                self.input.drag = match button {
+                    MouseButton::Left if self.on_divider() => Some(Drag::Divider),
+                    MouseButton::Left => Some(Drag::Rotate),
+                    MouseButton::Right | MouseButton::Middle => Some(Drag::Pan),
+                    _ => None,
+                };
+            }
+            ElementState::Released => self.input.drag = None,
+            _ => {}
+        }
+    }
+
+    /// Whether the cursor is on the A/B divider, which egui drags instead of the camera.
+    fn on_divider(&self) -> bool {
+        let Some((x, y)) = self.input.cursor else { return false };
+        let ppp = self.egui_ctx.pixels_per_point();
+        super::overlay::on_divider(&self.egui_ctx, egui::pos2(x as f32 / ppp, y as f32 / ppp), self.panel.split)
+    }
+
+    fn on_cursor(&mut self, at: (f64, f64)) {
+        if let (Some(drag), Some(from)) = (self.input.drag, self.input.cursor) {
+            let (dx, dy) = ((at.0 - from.0) as f32, (at.1 - from.1) as f32);
+            match drag {
+                Drag::Rotate => self.camera.drag_rotate(dx, dy),
+                Drag::Pan => self.camera.pan(dx, dy, self.viewport[3] as f32),
+                Drag::Divider => self.panel.divider = divider_at(at.0 as f32, self.viewport),
+            }
+        }
+        self.input.cursor = Some(at);
+    }
+
+    /// Fails with a clear message once the GPU device is gone.
+    pub(super) fn check_device(&self) -> anyhow::Result<()> {
+        let lost = self.lost.lock().map(|l| l.clone()).unwrap_or_else(|_| Some("reason unknown".into()));
+        match lost {
+            None => Ok(()),
+            Some(why) => anyhow::bail!(
+                "the GPU device was lost ({why}); the viewer cannot continue. Restart it, or render headless with `water-ssr render`"
+            ),
+        }
+    }
+
+    /// The camera mode, for the panel.
+    pub(super) fn camera_mode(&self) -> CameraMode {
+        self.camera.mode
+    }
+}
+
+/// The divider position (0..1 across `viewport`, in window pixels) under pixel column `x`.
+fn divider_at(x: f32, viewport: [u32; 4]) -> f32 {
+    let [x0, _, w, _] = viewport;
+    if w == 0 {
+        return 0.5;
+    }
+    ((x - x0 as f32) / w as f32).clamp(0.0, 1.0)
+}
+
+/// Records the reason when the device is lost (driver reset, GPU removed, destroyed).
+fn watch_device_loss(device: &wgpu::Device) -> Arc<Mutex<Option<String>>> {
+    let lost = Arc::new(Mutex::new(None));
+    let flag = lost.clone();
+    device.set_device_lost_callback(move |reason, message| {
+        let why = if message.is_empty() { format!("{reason:?}") } else { format!("{reason:?}: {message}") };
+        log::error!("GPU device lost: {why}");
+        if let Ok(mut l) = flag.lock() {
+            *l = Some(why);
+        }
+    });
+    lost
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_divider_follows_the_cursor_inside_the_viewport() {
+        let viewport = [100, 0, 200, 50];
+        assert_eq!(divider_at(150.0, viewport), 0.25);
+        assert_eq!((divider_at(0.0, viewport), divider_at(999.0, viewport)), (0.0, 1.0));
+        assert_eq!(divider_at(10.0, [0, 0, 0, 0]), 0.5);
+    }
+
+    #[test]
+    fn held_fly_keys_add_up() {
+        let input = Input { held: vec![KeyCode::KeyW, KeyCode::KeyD, KeyCode::KeyE], ..Default::default() };
+        assert_eq!(input.fly_direction(), Vec3::new(1.0, 1.0, 1.0));
+    }
+}
