@@ -1,6 +1,6 @@
 //! `water-ssr compare` end to end on two small cases (issue 3's CI check): the seed's method
-//! must keep the calm (flat water) reflection layer's mean FLIP <= 0.2 (and its hit-mask IoU
-//! >= 0.85); the top-down false-hit rate is measured and printed. Plus the exit-2 errors,
+//! must keep the calm (flat water) reflection layer's mean FLIP at most 0.2 (and its hit-mask
+//! IoU at least 0.85); the top-down false-hit rate is measured and printed. Plus the exit-2 errors,
 //! which fail before any rendering.
 
 use std::path::{Path, PathBuf};
