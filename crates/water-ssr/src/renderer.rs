@@ -126,11 +126,6 @@ impl Renderer {
         &self.targets
     }
 
-    /// Number of size-dependent GPU textures currently alive.
-    pub fn live_target_textures(&self) -> usize {
-        self.targets.texture_count()
-    }
-
     /// Records one frame into `encoder`, drawing into `output` (of the configured format and
     /// size). Uniforms are uploaded through the queue, so submit before the next `render`.
     pub fn render(&mut self, encoder: &mut wgpu::CommandEncoder, output: &wgpu::TextureView, frame: &FrameInput) {

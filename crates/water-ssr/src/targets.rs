@@ -75,11 +75,6 @@ impl SceneTargets {
             }),
         })
     }
-
-    /// Number of GPU textures these targets hold.
-    pub fn texture_count(&self) -> usize {
-        4 + if self.debug.is_some() { 2 } else { 0 }
-    }
 }
 
 /// Refuses sizes wgpu cannot create: zero, or beyond the device's 2D texture limit.

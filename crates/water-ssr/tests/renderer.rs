@@ -15,7 +15,9 @@ fn one_renderer_renders_at_three_sizes_in_turn() {
     let ctx = context();
     let config = RendererConfig { size: (96, 64), output_format: OFFSCREEN_FORMAT, debug_outputs: true };
     let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
-    let textures = renderer.live_target_textures();
+    // Textures alive in wgpu itself (not the renderer's own bookkeeping), after each size.
+    let live_textures = || ctx.instance.generate_report().map(|r| r.hub.textures.num_kept_from_user);
+    let mut after_first = None;
     for size in [(96, 64), (200, 120), (64, 160)] {
         let target = Offscreen::new(&ctx.device, size).unwrap();
         target.render(&ctx, &mut renderer, &frame()).unwrap();
@@ -27,7 +29,10 @@ fn one_renderer_renders_at_three_sizes_in_turn() {
         // The sky fills the top row and the water the bottom row at the default camera.
         let (top, bottom) = (image.pixel(size.0 / 2, 0), image.pixel(size.0 / 2, size.1 - 1));
         assert!(top[2] > top[0] && bottom[2] > bottom[0], "sky and water are blue: {top:?} {bottom:?}");
-        assert_eq!(renderer.live_target_textures(), textures, "old targets are dropped");
+        drop(target);
+        let live = live_textures();
+        assert!(live.is_some(), "wgpu reports live resources on this backend");
+        assert_eq!(*after_first.get_or_insert(live), live, "old targets are dropped on resize");
     }
     common::assert_clean(&ctx);
 }
