@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use water_ssr::scene::BoatMaterial;
-use water_ssr::{Camera, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, WaterSettings, Wave};
+use water_ssr::{Camera, HitValidation, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod, WaterSettings, Wave};
 
 use crate::error::{SceneFileError, SceneFileErrorKind};
 use crate::place::UpAxis;
@@ -107,6 +107,8 @@ struct WaterFile {
     specular_color: Option<Rgb>,
     shininess: Option<f64>,
     reflectivity: Option<f64>,
+    fresnel: Option<bool>,
+    fresnel_f0: Option<f64>,
     grid_resolution: Option<u32>,
     extent: Option<f64>,
     waves: Option<Vec<WaveFile>>,
@@ -143,12 +145,48 @@ struct CameraFile {
 #[serde(deny_unknown_fields)]
 struct SsrFile {
     enabled: Option<bool>,
+    method: Option<MethodFile>,
     max_steps: Option<u32>,
     step_size: Option<f64>,
     bias: Option<f64>,
     refine: Option<bool>,
     refine_steps: Option<u32>,
     refine_bias: Option<f64>,
+    thickness: Option<f64>,
+    stride: Option<u32>,
+    jitter: Option<f64>,
+    max_iterations: Option<u32>,
+    hiz_start_steps: Option<u32>,
+    validation: Option<bool>,
+}
+
+/// `ssr.method`: the tracing method's name.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum MethodFile {
+    Linear,
+    Dda,
+    Hiz,
+}
+
+impl From<MethodFile> for TraceMethod {
+    fn from(m: MethodFile) -> Self {
+        match m {
+            MethodFile::Linear => TraceMethod::Linear,
+            MethodFile::Dda => TraceMethod::Dda,
+            MethodFile::Hiz => TraceMethod::HiZ,
+        }
+    }
+}
+
+impl From<TraceMethod> for MethodFile {
+    fn from(m: TraceMethod) -> Self {
+        match m {
+            TraceMethod::Linear => MethodFile::Linear,
+            TraceMethod::Dda => MethodFile::Dda,
+            TraceMethod::HiZ => MethodFile::Hiz,
+        }
+    }
 }
 
 #[derive(Debug, Default, Serialize, Deserialize)]
@@ -322,6 +360,8 @@ impl Table<WaterSettings> for WaterFile {
             specular_color: pick3(self.specular_color, d.specular_color),
             shininess: pick(self.shininess, d.shininess),
             reflectivity: pick(self.reflectivity, d.reflectivity),
+            fresnel: self.fresnel.unwrap_or(d.fresnel),
+            fresnel_f0: pick(self.fresnel_f0, d.fresnel_f0),
             grid_resolution: self.grid_resolution.unwrap_or(d.grid_resolution),
             extent: pick(self.extent, d.extent),
         }
@@ -334,6 +374,8 @@ impl Table<WaterSettings> for WaterFile {
             specular_color: exact3(s.specular_color),
             shininess: exact(s.shininess),
             reflectivity: exact(s.reflectivity),
+            fresnel: Some(s.fresnel),
+            fresnel_f0: exact(s.fresnel_f0),
             grid_resolution: Some(s.grid_resolution),
             extent: exact(s.extent),
             waves: Some(s.waves.iter().map(WaveFile::stating).collect()),
@@ -411,6 +453,17 @@ impl Table<SsrSettings> for SsrFile {
             refine: self.refine.unwrap_or(d.refine),
             refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
             refine_bias: pick(self.refine_bias, d.refine_bias),
+            method: self.method.map_or(d.method, TraceMethod::from),
+            thickness: pick(self.thickness, d.thickness),
+            stride: self.stride.unwrap_or(d.stride),
+            jitter: pick(self.jitter, d.jitter),
+            max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
+            hiz_start_steps: self.hiz_start_steps.unwrap_or(d.hiz_start_steps),
+            validation: match self.validation {
+                Some(true) => HitValidation::default(),
+                Some(false) => HitValidation::off(),
+                None => d.validation,
+            },
         }
     }
     fn stating(r: &SsrSettings) -> Self {
@@ -422,6 +475,13 @@ impl Table<SsrSettings> for SsrFile {
             refine: Some(r.refine),
             refine_steps: Some(r.refine_steps),
             refine_bias: exact(r.refine_bias),
+            method: Some(r.method.into()),
+            thickness: exact(r.thickness),
+            stride: Some(r.stride),
+            jitter: exact(r.jitter),
+            max_iterations: Some(r.max_iterations),
+            hiz_start_steps: Some(r.hiz_start_steps),
+            validation: Some(r.validation != HitValidation::off()),
         }
     }
 }
@@ -491,6 +551,8 @@ const COMMENTS: &[(&str, &str)] = &[
     ("water.specular_color", "linear RGB, each 0..1"),
     ("water.shininess", "Blinn-Phong exponent, 1..10000"),
     ("water.reflectivity", "weight of the reflection (SSR hit or sky), 0..1"),
+    ("water.fresnel", "weight the reflection by Schlick's Fresnel term instead of reflectivity"),
+    ("water.fresnel_f0", "Fresnel reflectance at normal incidence, 0..1 (water: 0.02)"),
     ("water.grid_resolution", "grid cells per side, 8..2048"),
     ("water.extent", "half the side of the water grid, metres, 1..100000"),
     ("water.waves.amplitude", "crest height, metres, 0..10"),
@@ -506,12 +568,19 @@ const COMMENTS: &[(&str, &str)] = &[
     ("camera.near", "near clip distance, metres, > 0"),
     ("camera.far", "far clip distance, metres, > near"),
     ("ssr.enabled", "trace screen-space reflections (false: sky only)"),
+    ("ssr.method", "tracing method: \"linear\" (the seed), \"dda\" or \"hiz\""),
     ("ssr.max_steps", "linear march steps, 1..4096"),
     ("ssr.step_size", "march step, view-space metres, (0, 100]"),
     ("ssr.bias", "hit threshold, metres, (0, 100]"),
     ("ssr.refine", "binary-search refinement after the first hit"),
     ("ssr.refine_steps", "refinement steps, 0..64"),
     ("ssr.refine_bias", "refinement threshold, metres, (0, bias]"),
+    ("ssr.thickness", "dda/hiz: assumed surface thickness, metres, (0, 100]"),
+    ("ssr.stride", "dda: pixels per step, 1..64"),
+    ("ssr.jitter", "dda: per-pixel start offset, fraction of the stride, 0..1"),
+    ("ssr.max_iterations", "dda/hiz: loop iterations per ray, 1..8192"),
+    ("ssr.hiz_start_steps", "hiz: single-texel steps before the traversal, 0..16"),
+    ("ssr.validation", "hit validation (off-screen, background, back-face, confidence, fades)"),
 ];
 
 const HEADER: &str = "\

@@ -78,6 +78,14 @@ fn perturb(line: &str) -> String {
     let new = match value {
         "true" => "false".to_owned(),
         "false" => "true".to_owned(),
+        // The one string key, ssr.method: another method.
+        v if v.starts_with('"') => {
+            if v == "\"linear\"" {
+                "\"dda\"".to_owned()
+            } else {
+                "\"linear\"".to_owned()
+            }
+        }
         v if v.starts_with('[') => format!("[{}]", v.trim_matches(['[', ']']).split(',').map(num).collect::<Vec<_>>().join(", ")),
         v => num(v),
     };

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use glam::Vec3;
-use water_ssr::{Camera, SsrSettings};
+use water_ssr::{Camera, HitValidation, SsrSettings, TraceMethod};
 
 /// Parses `x,y,z`.
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -40,9 +40,36 @@ impl CameraArgs {
     }
 }
 
+/// Parses a tracing method name.
+pub fn parse_method(s: &str) -> Result<TraceMethod, String> {
+    TraceMethod::from_name(s).ok_or_else(|| {
+        let known: Vec<&str> = TraceMethod::ALL.iter().map(|m| m.name()).collect();
+        format!("unknown method `{s}`; known: {}", known.join(", "))
+    })
+}
+
 /// SSR tracing options; unset ones keep the defaults.
 #[derive(Args, Debug, Clone)]
 pub struct SsrArgs {
+    /// Tracing method: linear (the seed's view-space march), dda (screen-space DDA) or hiz
+    /// (min-depth pyramid) [default: hiz].
+    #[arg(long, value_parser = parse_method, value_name = "linear|dda|hiz")]
+    pub method: Option<TraceMethod>,
+    /// dda/hiz: assumed surface thickness in metres [default: 0.8].
+    #[arg(long, allow_negative_numbers = true)]
+    pub thickness: Option<f32>,
+    /// dda: pixels per step, 1..64 [default: 2].
+    #[arg(long, allow_negative_numbers = true)]
+    pub stride: Option<u32>,
+    /// dda: per-pixel start jitter, fraction of the stride, 0..1 [default: 0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub jitter: Option<f32>,
+    /// dda/hiz: loop iterations per ray, 1..8192 [default: 400].
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_iterations: Option<u32>,
+    /// Turn every hit-validation step off (the seed's behaviour).
+    #[arg(long)]
+    pub no_validation: bool,
     /// Linear march steps, 1..4096 [default: 160].
     #[arg(long, allow_negative_numbers = true)]
     pub max_steps: Option<u32>,
@@ -70,6 +97,13 @@ impl SsrArgs {
     /// `d` with the given overrides, validated.
     pub fn apply(&self, d: SsrSettings) -> Result<SsrSettings, water_ssr::SettingsError> {
         let s = SsrSettings {
+            method: self.method.unwrap_or(d.method),
+            thickness: self.thickness.unwrap_or(d.thickness),
+            stride: self.stride.unwrap_or(d.stride),
+            jitter: self.jitter.unwrap_or(d.jitter),
+            max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
+            hiz_start_steps: d.hiz_start_steps,
+            validation: if self.no_validation { HitValidation::off() } else { d.validation },
             enabled: d.enabled && !self.no_ssr,
             max_steps: self.max_steps.unwrap_or(d.max_steps),
             step_size: self.step_size.unwrap_or(d.step_size),

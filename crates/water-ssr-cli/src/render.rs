@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
+use water_ssr::passes::debug_view::{DebugView, DebugViewFrame, DebugViewPass};
 use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, OFFSCREEN_FORMAT};
 
 use crate::args::{CameraArgs, SsrArgs};
@@ -33,6 +34,13 @@ pub struct RenderArgs {
     /// The last frame is written.
     #[arg(long, default_value_t = 1)]
     pub frames: u32,
+    /// Write this debug view instead of the final image: final, reflection, hit-mask,
+    /// coverage, fetch-heat, hit-distance, depth, normals or pyramid.
+    #[arg(long, default_value = "final", value_parser = crate::view::parse_debug_view, value_name = "VIEW")]
+    pub view: DebugView,
+    /// The level that `--view pyramid` shows (0 = full size; clamped to the pyramid's levels).
+    #[arg(long, default_value_t = 0)]
+    pub pyramid_level: u32,
     #[command(flatten)]
     pub scene: SceneArgs,
     #[command(flatten)]
@@ -58,7 +66,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
     let ctx = GpuContext::new_headless().context("cannot start the GPU")?;
     eprintln!("adapter: {}", ctx.adapter_name());
     let size = (a.width, a.height);
-    let config = RendererConfig { size, output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let config = RendererConfig { size, output_format: OFFSCREEN_FORMAT, debug_outputs: a.view.needs_debug_outputs() };
     let mut renderer = Renderer::new(&ctx, config, scene, ssr)?;
     let target = Offscreen::new(&ctx.device, size)?;
 
@@ -78,13 +86,39 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
     if !totals.is_empty() {
         print_summary(&totals);
     }
-    let image = target.read(&ctx)?;
+    let image = if a.view == DebugView::Final {
+        target.read(&ctx)?
+    } else {
+        let last = FrameInput { camera, time: a.time + (a.frames - 1) as f32 / 60.0 };
+        debug_view(&ctx, &renderer, &target, &last, a.view, a.pyramid_level)?
+    };
     write_png(&a.out, image.width, image.height, &image.data, a.force)?;
     if ctx.error_count() > 0 {
         anyhow::bail!("{} wgpu validation error(s) were reported (see log)", ctx.error_count());
     }
     println!("wrote {} ({}x{})", a.out.display(), a.width, a.height);
     Ok(())
+}
+
+/// `view` of the renderer's last frame, drawn by the library's debug-view pass.
+fn debug_view(
+    ctx: &GpuContext,
+    renderer: &Renderer,
+    target: &Offscreen,
+    frame: &FrameInput,
+    view: DebugView,
+    pyramid_level: u32,
+) -> anyhow::Result<water_ssr::readback::Image<u8>> {
+    let pass = DebugViewPass::new(&ctx.device, OFFSCREEN_FORMAT);
+    let bindings = pass.bind(&ctx.device, target.view(), renderer);
+    let ssr = renderer.ssr().clone();
+    let size = renderer.size();
+    pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &frame.camera, size, ssr: &ssr, pyramid_level });
+    let out = Offscreen::new(&ctx.device, size)?;
+    let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render::debug_view") });
+    pass.record(&mut encoder, &bindings, out.view());
+    ctx.queue.submit([encoder.finish()]);
+    Ok(out.read(ctx)?)
 }
 
 fn print_summary(rows: &[Vec<f64>]) {

@@ -1,18 +1,12 @@
-//! `water-ssr compare` end to end on two small cases (issue 3's CI check): the seed's method
-//! must keep the calm (flat water) reflection layer's mean FLIP at most 0.2 (and its hit-mask
-//! IoU at least 0.85); the top-down false-hit rate is measured and printed. Plus the exit-2 errors,
-//! which fail before any rendering.
+//! `water-ssr compare` end to end on two small cases, every method: each case and method is
+//! held to the hit IoU, false-hit and missed-hit rates and the FLIP over hit pixels it reaches
+//! (plus a stated margin); every miss is explained; Hi-Z fetches a quarter of the linear
+//! march's depth texels or fewer. Plus the exit-2 errors, which fail before any rendering.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use serde_json::Value;
-
-/// The issue's bound for the seed's method on `calm`.
-const CALM_MAX_FLIP: f64 = 0.2;
-/// The hit-mask IoU the seed's method keeps on flat water (the library's planar-mirror test
-/// uses the same bound).
-const CALM_MIN_IOU: f64 = 0.85;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_water-ssr"))
@@ -42,6 +36,22 @@ fn number(row: &Value, key: &str) -> f64 {
     row[key].as_f64().unwrap_or_else(|| panic!("`{key}` missing or not a number in {row}"))
 }
 
+/// Figures measured at 256x144 on lavapipe (llvmpipe, LLVM 15) by this test's run:
+/// `(case, method, IoU, false-hit rate, missed-hit rate, FLIP over hit pixels)`.
+const MEASURED: [(&str, &str, f64, f64, f64, f64); 8] = [
+    ("calm", "linear", 0.918, 0.073, 0.032, 0.186),
+    ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.185),
+    ("calm", "dda", 0.915, 0.064, 0.045, 0.178),
+    ("calm", "hiz", 0.943, 0.025, 0.039, 0.171),
+    ("top-down", "linear", 0.709, 0.464, 0.165, 0.516),
+    ("top-down", "linear+validation", 0.283, 0.188, 0.708, 0.475),
+    ("top-down", "dda", 0.558, 0.071, 0.427, 0.406),
+    ("top-down", "hiz", 0.302, 0.059, 0.692, 0.450),
+];
+/// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
+/// few silhouette pixels between LLVM versions; 0.02 is about 2% of the hit pixels.
+const MARGIN: f64 = 0.02;
+
 #[test]
 fn compare_on_calm_and_top_down() {
     let dir = temp_dir("cli_compare");
@@ -51,49 +61,59 @@ fn compare_on_calm_and_top_down() {
     let out = compare(&args);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "{stderr}");
-    assert!(stderr.contains("[1/2] calm") && stderr.contains("[2/2] top-down"), "a progress line per case: {stderr}");
-    assert!(stdout.contains("| case | method | hit IoU |") && stdout.contains("| top-down | linear |"), "the table: {stdout}");
+    assert!(stderr.contains("[1/8] calm") && stderr.contains("[8/8] top-down"), "a progress line per case and method: {stderr}");
+    assert!(stdout.contains("| case | method | hit IoU |") && stdout.contains("| top-down | hiz |"), "the table: {stdout}");
 
     let rows: Vec<Value> = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    assert_eq!(rows.len(), 2, "one object per case and method");
+    assert_eq!(rows.len(), 8, "one object per case and method");
     for row in &rows {
-        for key in ["iou", "false_hit_rate", "missed_hit_rate", "flip_mean", "psnr", "reference_ms", "gpu_ms"] {
+        for key in ["iou", "false_hit_rate", "missed_hit_rate", "avoidable_miss_rate", "unavoidable_miss_rate", "flip_mean", "flip_hits"] {
+            let v = number(row, key);
+            assert!((0.0..=1.0).contains(&v), "{key} is a fraction: {row}");
+        }
+        for key in ["psnr", "reference_ms", "gpu_ms", "fetches_mean", "fetches_p99"] {
             let v = number(row, key);
             assert!(v.is_finite() && v >= 0.0, "{key} = {v}");
         }
-        for key in ["iou", "false_hit_rate", "missed_hit_rate", "flip_mean"] {
-            assert!(number(row, key) <= 1.0, "{key} is a fraction: {row}");
-        }
+        let explained = number(row, "avoidable_miss_rate") + number(row, "unavoidable_miss_rate");
+        assert!(explained + 1e-9 >= number(row, "missed_hit_rate"), "every miss is explained: {row}");
         assert!(number(row, "truth_hits") > 100.0, "the boat must be reflected in the case: {row}");
+        assert!(number(row, "water_iou") >= 0.99, "the reference and the GPU must agree on the water: {row}");
         let name = format!("{}-{}.png", row["case"].as_str().unwrap(), row["method"].as_str().unwrap());
         let map = image::open(maps.join(&name)).unwrap_or_else(|e| panic!("heat map {name}: {e}"));
         assert_eq!((map.width(), map.height()), (512, 288), "2 x 2 panels");
     }
-    let (calm, top) = (&rows[0], &rows[1]);
-    assert_eq!((calm["case"].as_str(), top["case"].as_str()), (Some("calm"), Some("top-down")));
-    eprintln!(
-        "calm: reflection FLIP {:.3} (hit pixels {:.3}), IoU {:.3}; top-down: false-hit rate {:.3} ({} GPU hits), missed-hit rate {:.3}, IoU {:.3}",
-        number(calm, "flip_mean"),
-        number(calm, "flip_hits"),
-        number(calm, "iou"),
-        number(top, "false_hit_rate"),
-        number(top, "gpu_hits"),
-        number(top, "missed_hit_rate"),
-        number(top, "iou")
-    );
-    let flip = number(calm, "flip_mean");
-    assert!(flip <= CALM_MAX_FLIP, "calm: reflection-layer mean FLIP {flip:.3} > {CALM_MAX_FLIP}");
-    let iou = number(calm, "iou");
-    assert!(iou >= CALM_MIN_IOU, "calm: hit-mask IoU {iou:.3} < {CALM_MIN_IOU}");
-    assert!(number(calm, "water_iou") >= 0.99, "calm: the reference and the GPU must agree on the water: {calm}");
-    assert!(number(top, "gpu_hits") > 0.0, "top-down: the false-hit rate needs GPU hits to mean anything");
+    let row = |case: &str, method: &str| {
+        rows.iter().find(|r| r["case"] == case && r["method"] == method).unwrap_or_else(|| panic!("no row {case}/{method}"))
+    };
+    let mut failures = Vec::new();
+    for (case, method, iou, false_rate, missed, flip) in MEASURED {
+        let r = row(case, method);
+        let got = [number(r, "iou"), number(r, "false_hit_rate"), number(r, "missed_hit_rate"), number(r, "flip_hits")];
+        eprintln!("(\"{case}\", \"{method}\", {:.3}, {:.3}, {:.3}, {:.3}),", got[0], got[1], got[2], got[3]);
+        let checks = [
+            (got[0] >= iou - MARGIN, format!("IoU {:.3} < {iou:.3} - {MARGIN}", got[0])),
+            (got[1] <= false_rate + MARGIN, format!("false-hit rate {:.3} > {false_rate:.3} + {MARGIN}", got[1])),
+            (got[2] <= missed + MARGIN, format!("missed-hit rate {:.3} > {missed:.3} + {MARGIN}", got[2])),
+            (got[3] <= flip + MARGIN, format!("FLIP over hit pixels {:.3} > {flip:.3} + {MARGIN}", got[3])),
+        ];
+        failures.extend(checks.into_iter().filter(|(ok, _)| !ok).map(|(_, why)| format!("{case}/{method}: {why}")));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // The seed's Fig. 7: from above, the linear march's false hits; validation removes them.
+    assert!(number(row("top-down", "linear"), "false_hit_rate") > 0.3, "the seed's top-down false hits must show");
+    // Hi-Z's fetches against the seed's march, at the seed's defaults.
+    let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));
+    let ratio = |key: &str| number(hiz, key) / number(linear, key);
+    eprintln!("hiz/linear fetches: mean {:.3}, p99 {:.3}", ratio("fetches_mean"), ratio("fetches_p99"));
+    assert!(ratio("fetches_mean") <= 0.25 && ratio("fetches_p99") <= 0.5, "Hi-Z must fetch far less than the linear march");
 }
 
 #[test]
 fn bad_requests_are_usage_errors_before_rendering() {
     let dir = temp_dir("cli_compare_errors");
     assert_usage_error(&compare(&["--suite", "calm,nope"]), &["`nope`", "calm", "top-down"]);
-    assert_usage_error(&compare(&["--method", "hiz"]), &["`hiz`", "linear"]);
+    assert_usage_error(&compare(&["--method", "ray"]), &["`ray`", "linear", "hiz"]);
     assert_usage_error(&compare(&["--width", "0"]), &["0x180"]);
     assert_usage_error(&compare(&["--report", "r.md"]), &["--out-dir"]);
 

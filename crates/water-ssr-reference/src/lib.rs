@@ -39,4 +39,4 @@ pub mod water;
 
 pub use metrics::{compare, Comparison, GpuFrame, HitClass, Metrics, MetricsConfig, MetricsError};
 pub use suite::{Case, Suite, SuiteError};
-pub use trace::{render, Pixel, PixelKind, ReferenceImage, RenderError};
+pub use trace::{render, HitVisibility, Pixel, PixelKind, ReferenceImage, RenderError};

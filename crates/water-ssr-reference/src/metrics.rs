@@ -11,6 +11,10 @@
 //!   sky there, or the GPU's hit distance differs from the true one by more than
 //!   `distance_tolerance + distance_tolerance_rel * true distance`.
 //! - **Missed-hit rate**: the fraction of the true hits the GPU shows as sky.
+//! - **Misses explained**: every true hit the GPU shows as sky or at the wrong distance is
+//!   *unavoidable* when the true hit point is off screen or hidden behind nearer geometry
+//!   (no screen-space tracer can find it), else *avoidable*; both as fractions of the true
+//!   hits.
 //! - **Reflection layer**: the reflected colour the water adds before `reflectivity`:
 //!   reference = boat colour on a hit, else sky along the reflected ray; GPU =
 //!   `ssr.rgb + (1 - ssr.a) * sky`, with the same sky (the reference's), so that the layer's
@@ -25,7 +29,7 @@ use serde::Serialize;
 use water_ssr::readback::Image;
 
 use crate::color::srgb8;
-use crate::trace::ReferenceImage;
+use crate::trace::{HitVisibility, ReferenceImage};
 
 /// Highest PSNR reported, for identical images.
 pub const PSNR_CAP_DB: f64 = 100.0;
@@ -107,6 +111,12 @@ pub struct Metrics {
     pub false_hit_rate: f64,
     /// True hits the GPU misses / true hits.
     pub missed_hit_rate: f64,
+    /// True hits the GPU misses or places wrongly although the camera sees the hit point /
+    /// true hits: the tracer's own failures.
+    pub avoidable_miss_rate: f64,
+    /// True hits the GPU misses or places wrongly whose hit point is off screen or hidden /
+    /// true hits: beyond any screen-space method.
+    pub unavoidable_miss_rate: f64,
     /// Mean FLIP of the reflection layer.
     pub flip_mean: f64,
     /// Mean FLIP of the reflection layer over the pixels where either image shows a hit (the
@@ -160,6 +170,7 @@ pub fn compare(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsC
     let both = count(&|c| matches!(c, HitClass::Hit | HitClass::WrongDistance));
     let wrong = count(&|c| matches!(c, HitClass::FalseHit | HitClass::WrongDistance));
     let missed = count(&|c| c == HitClass::Missed);
+    let (avoidable, unavoidable) = explain_misses(reference, &classes);
 
     let (ref_layer, gpu_layer) = reflection_layers(reference, gpu, &domain);
     let ref_final = masked_rgb(&reference.srgb_rgba8(), &domain);
@@ -177,6 +188,8 @@ pub fn compare(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsC
         iou: ratio(both, truth_hits + gpu_hits - both, 1.0),
         false_hit_rate: ratio(wrong, gpu_hits, 0.0),
         missed_hit_rate: ratio(missed, truth_hits, 0.0),
+        avoidable_miss_rate: ratio(avoidable, truth_hits, 0.0),
+        unavoidable_miss_rate: ratio(unavoidable, truth_hits, 0.0),
         flip_mean: mean(&flip_reflection, judged),
         flip_hits: mean(&hit_values(&flip_reflection, &classes), truth_hits + gpu_hits - both),
         psnr: psnr(&ref_layer, &gpu_layer, judged),
@@ -184,6 +197,21 @@ pub fn compare(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsC
         psnr_final: psnr(&ref_final, &gpu_final, judged),
     };
     Ok(Comparison { width: w, height: h, metrics, classes, flip_reflection, flip_final })
+}
+
+/// `(avoidable, unavoidable)`: the missed and wrong-distance pixels whose true hit point the
+/// camera sees, and those it does not.
+fn explain_misses(reference: &ReferenceImage, classes: &[HitClass]) -> (usize, usize) {
+    let (mut avoidable, mut unavoidable) = (0, 0);
+    for (px, class) in reference.pixels.iter().zip(classes) {
+        if matches!(class, HitClass::Missed | HitClass::WrongDistance) {
+            match px.hit_visibility {
+                Some(HitVisibility::OnScreen) | None => avoidable += 1,
+                Some(HitVisibility::OffScreen | HitVisibility::Hidden) => unavoidable += 1,
+            }
+        }
+    }
+    (avoidable, unavoidable)
 }
 
 fn classify(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsConfig, domain: &[bool], i: usize) -> HitClass {
@@ -267,7 +295,15 @@ mod tests {
     use glam::Vec3;
 
     fn water(hit: Option<f32>, reflected: Vec3) -> Pixel {
-        Pixel { kind: PixelKind::Water, color: reflected, reflected, sky: Vec3::splat(0.5), hit_distance: hit, surface: None }
+        Pixel {
+            kind: PixelKind::Water,
+            color: reflected,
+            reflected,
+            sky: Vec3::splat(0.5),
+            hit_distance: hit,
+            surface: None,
+            hit_visibility: hit.map(|_| HitVisibility::OnScreen),
+        }
     }
 
     fn image<T: Copy>(w: u32, h: u32, px: &[[T; 4]]) -> Image<T> {
@@ -306,9 +342,39 @@ mod tests {
         assert!((m.iou - 0.5).abs() < 1e-12, "2 both / 4 union");
         assert!((m.false_hit_rate - 2.0 / 3.0).abs() < 1e-12);
         assert!((m.missed_hit_rate - 1.0 / 3.0).abs() < 1e-12);
+        // The wrong-distance and the missed pixel, both with their hit point on screen.
+        assert!((m.avoidable_miss_rate - 2.0 / 3.0).abs() < 1e-12 && m.unavoidable_miss_rate == 0.0);
         assert!(m.flip_mean > 0.0 && m.psnr < PSNR_CAP_DB);
         assert!(m.flip_hits > m.flip_mean, "the error is in the hit pixels");
         assert_eq!(m.psnr_final, PSNR_CAP_DB, "identical final images");
+    }
+
+    #[test]
+    fn misses_of_unseen_hit_points_are_unavoidable() {
+        let boat = Vec3::new(0.8, 0.1, 0.1);
+        let with = |v| Pixel { hit_visibility: Some(v), ..water(Some(2.0), boat) };
+        let reference = ReferenceImage {
+            width: 4,
+            height: 1,
+            pixels: vec![
+                with(HitVisibility::OnScreen),
+                with(HitVisibility::OffScreen),
+                with(HitVisibility::Hidden),
+                with(HitVisibility::Hidden),
+            ],
+            water_triangles: 0,
+        };
+        // The GPU misses the first three and finds the last.
+        let reflection = image(4, 1, &[[0.0; 4], [0.0; 4], [0.0; 4], [0.8, 0.1, 0.1, 1.0]]);
+        let aux = image(4, 1, &[[1.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 1.0], [1.0, 2.0, 0.0, 1.0]]);
+        let color = Image { width: 4, height: 1, data: reference.srgb_rgba8() };
+        let m = compare(&reference, &GpuFrame { color: &color, reflection: &reflection, aux: &aux }, &MetricsConfig::default())
+            .unwrap()
+            .metrics;
+        assert_eq!(m.truth_hits, 4);
+        assert!((m.avoidable_miss_rate - 0.25).abs() < 1e-12, "{m:?}");
+        assert!((m.unavoidable_miss_rate - 0.5).abs() < 1e-12, "{m:?}");
+        assert!((m.missed_hit_rate - (m.avoidable_miss_rate + m.unavoidable_miss_rate)).abs() < 1e-12);
     }
 
     #[test]

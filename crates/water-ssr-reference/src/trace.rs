@@ -42,6 +42,19 @@ pub enum PixelKind {
     Water,
 }
 
+/// Where the true hit point of a reflected ray lies for the camera: whether screen-space
+/// tracing could find it at all (`docs/method.md`, "Misses explained").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HitVisibility {
+    /// Seen by the camera: it is in the depth buffer, so a tracer could find it.
+    OnScreen,
+    /// Outside the image or behind the eye.
+    OffScreen,
+    /// In the image but behind nearer geometry, or seen from the other side of the surface:
+    /// the depth buffer and the colour target hold something else there.
+    Hidden,
+}
+
 /// Everything the reference knows about one pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pixel {
@@ -60,6 +73,8 @@ pub struct Pixel {
     pub hit_distance: Option<f32>,
     /// Water only: the water point and its shading normal.
     pub surface: Option<(Vec3, Vec3)>,
+    /// Water with a true hit only: whether the camera sees the hit point.
+    pub hit_visibility: Option<HitVisibility>,
 }
 
 impl Pixel {
@@ -123,6 +138,7 @@ struct Tracer<'a> {
     boat: Option<WorldMesh>,
     cap: Option<WorldMesh>,
     water: WaterSurface,
+    view_proj: Mat4,
 }
 
 /// Ray traces `scene` at time `t` as `camera` sees it, at `size` pixels.
@@ -162,7 +178,39 @@ impl<'a> Tracer<'a> {
             boat: WorldMesh::new("boat", &scene.boat, model)?,
             cap: WorldMesh::new("water_clip", &scene.water_clip, model)?,
             water: WaterSurface::new(&scene.water, time, view_proj)?,
+            view_proj,
         })
+    }
+
+    /// Whether the camera sees the side of the boat surface at `point` (normal `normal`)
+    /// that the reflected ray `ray` meets, as the depth buffer holds it: `point` projects into
+    /// the image, in front of the eye; the boat surface that pixel's centre sees lies no
+    /// nearer than `point` (else the depth buffer holds something in front of it: nearer
+    /// geometry, or a surface too steep to own a pixel); and it is seen from the side the ray
+    /// meets (the hull is one sheet drawn from both sides: seen from its other side, the image
+    /// holds the wrong face).
+    fn visibility(&self, point: Vec3, normal: Vec3, ray: Vec3) -> HitVisibility {
+        let clip = self.view_proj * point.extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        if clip.w <= self.camera.near || ndc.x.abs() >= 1.0 || ndc.y.abs() >= 1.0 {
+            return HitVisibility::OffScreen;
+        }
+        if normal.dot(self.camera.eye - point) * normal.dot(-ray) < 0.0 {
+            return HitVisibility::Hidden;
+        }
+        let (w, h) = (self.size.0 as f32, self.size.1 as f32);
+        let x = ((ndc.x * 0.5 + 0.5) * w).floor().clamp(0.0, w - 1.0) as u32;
+        let y = ((0.5 - ndc.y * 0.5) * h).floor().clamp(0.0, h - 1.0) as u32;
+        let dir = self.ray_dir(x, y);
+        let depth = |p: Vec3| (p - self.camera.eye).dot(self.forward);
+        let target = depth(point);
+        // Nearer than the hit point by more than a depth buffer's precision at that distance.
+        let slack = 0.02 + 0.01 * target;
+        let seen = self.boat.as_ref().and_then(|b| b.cast(self.camera.eye, dir, f32::MAX));
+        match seen {
+            Some(s) if depth(s.position) < target - slack => HitVisibility::Hidden,
+            _ => HitVisibility::OnScreen,
+        }
     }
 
     /// Unit world direction through the centre of pixel (`x`, `y`).
@@ -199,7 +247,7 @@ impl<'a> Tracer<'a> {
         self.cap.as_ref().is_some_and(|cap| cap.cast(start, dir, t).is_some())
     }
 
-    /// `water.wgsl`'s shading, with the reflected ray traced instead of marched.
+    /// `water_shade.wgsl`'s shading, with the reflected ray traced instead of marched.
     fn water_pixel(&self, hit: &WaterHit) -> Pixel {
         let (scene, water) = (self.scene, &self.scene.water);
         let p = hit.position;
@@ -220,13 +268,21 @@ impl<'a> Tracer<'a> {
         let sky = sky::radiance(r, &scene.sky, &scene.sun);
         let boat = self.boat.as_ref().and_then(|b| b.cast(p, r, f32::MAX));
         let reflected = boat.map_or(sky, |b| shade_boat(b.albedo, b.normal, b.position, p, scene));
+        // water_shade.wgsl's weight: Schlick's Fresnel term, or the constant reflectivity.
+        let weight = if water.fresnel {
+            let f0 = water.fresnel_f0;
+            f0 + (1.0 - f0) * (1.0 - n.dot(v).clamp(0.0, 1.0)).powi(5)
+        } else {
+            water.reflectivity
+        };
         Pixel {
             kind: PixelKind::Water,
-            color: diffuse + specular + water.reflectivity * reflected,
+            color: diffuse + specular + weight * reflected,
             reflected,
             sky,
             hit_distance: boat.map(|b| b.t),
             surface: Some((p, n)),
+            hit_visibility: boat.map(|b| self.visibility(b.position, b.normal, r)),
         }
     }
 }

@@ -1,4 +1,5 @@
-// boat.wgsl: the opaque boat, drawn by the seed's passes 1 and 3.
+// boat.wgsl: the opaque boat, drawn into the offscreen scene target (with its normals) and
+// over the water (docs/method.md, "Passes").
 // Blinn-Phong (report, "Background": I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient,
 // two-sided because the open hull is seen from both sides. `vs_clip` draws the hull's
 // opening into the water-clip depth so that no water is drawn inside the boat.
@@ -43,18 +44,21 @@ fn vs_main(in: VertexInput) -> VertexOutput {
     return out;
 }
 
-@fragment
-fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
+// The shading normal turned toward the eye: the open hull is seen from both sides.
+fn facing_normal(in: VertexOutput) -> vec3<f32> {
+    let v = normalize(boat.lighting_eye.xyz - in.world);
+    let n = normalize(in.normal);
+    return select(n, -n, dot(n, v) < 0.0);
+}
+
+fn lit(in: VertexOutput) -> vec4<f32> {
     // A mirror image shows only what lies above the mirror: the part under water has no
     // reflection.
     if boat.material.z > 0.5 && in.world.y < boat.material.w {
         discard;
     }
     let v = normalize(boat.lighting_eye.xyz - in.world);
-    var n = normalize(in.normal);
-    if dot(n, v) < 0.0 {
-        n = -n;
-    }
+    let n = facing_normal(in);
     let l = light.sun_dir.xyz;
     let h = normalize(l + v);
     let n_dot_l = dot(n, l);
@@ -64,6 +68,23 @@ fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
         specular = light.sun_color.rgb * boat.material.x * pow(max(dot(n, h), 0.0), boat.material.y);
     }
     return vec4<f32>(diffuse + specular, 1.0);
+}
+
+@fragment
+fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
+    return lit(in);
+}
+
+struct SceneOutput {
+    @location(0) color: vec4<f32>,
+    // xyz: world-space normal facing the camera, for the trace's back-face test.
+    @location(1) normal: vec4<f32>,
+};
+
+// The offscreen scene pass: colour, and the normal the camera sees.
+@fragment
+fn fs_scene(in: VertexOutput) -> SceneOutput {
+    return SceneOutput(lit(in), vec4<f32>(facing_normal(in), 1.0));
 }
 
 @vertex

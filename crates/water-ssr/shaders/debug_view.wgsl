@@ -8,14 +8,14 @@
 // The final colour is sampled with the viewport's UV (the output may be larger than the
 // render, e.g. at a render scale below 1); per-pixel data is loaded from the texel under
 // that UV, because interpolating hit masks or fetch counts would invent values.
-// Needs common.wgsl.
+// Needs common.wgsl, ssr/pyramid_layout.wgsl and the generated VIEW_* constants.
 
 struct DebugParams {
     // Clip to view, for depth linearisation and position reconstruction.
     inv_proj: mat4x4<f32>,
     // View to world, to show normals in world space (up = green).
     inv_view: mat4x4<f32>,
-    // 0 final, 1 reflection, 2 hit mask, 3 coverage, 4 fetch heat, 5 hit distance, 6 depth, 7 normals.
+    // One of the generated VIEW_* constants.
     mode: u32,
     // Fetch count at the top of the heat scale (linear steps + refinement steps).
     max_fetches: f32,
@@ -25,9 +25,10 @@ struct DebugParams {
     near: f32,
     // Camera far plane, metres.
     far: f32,
+    // Pyramid level shown by the pyramid view.
+    pyramid_level: u32,
     _pad0: f32,
     _pad1: f32,
-    _pad2: f32,
 };
 
 @group(0) @binding(0) var<uniform> params: DebugParams;
@@ -36,6 +37,15 @@ struct DebugParams {
 @group(0) @binding(3) var aux: texture_2d<f32>;
 @group(0) @binding(4) var depth: texture_depth_2d;
 @group(0) @binding(5) var color_sampler: sampler;
+@group(0) @binding(6) var scene_depth: texture_depth_2d;
+// The scene's camera-facing world normals.
+@group(0) @binding(7) var scene_normal: texture_2d<f32>;
+// The water's world position (w = 1 on water) and analytic normal.
+@group(0) @binding(8) var surface_position: texture_2d<f32>;
+@group(0) @binding(9) var surface_normal: texture_2d<f32>;
+// The min-depth pyramid and where its levels lie.
+@group(0) @binding(10) var<storage, read> pyramid: array<f32>;
+@group(0) @binding(11) var<uniform> pyramid_layout: PyramidLayout;
 
 struct VertexOutput {
     @builtin(position) clip: vec4<f32>,
@@ -78,54 +88,56 @@ fn texel_of(uv: vec2<f32>, size: vec2<u32>) -> vec2<i32> {
     return clamp(vec2<i32>(uv * vec2<f32>(size)), vec2<i32>(0), vec2<i32>(size) - 1);
 }
 
-// View-space position of the surface stored at `texel` of the depth target.
-fn view_position(texel: vec2<i32>, size: vec2<u32>) -> vec3<f32> {
-    let uv = (vec2<f32>(texel) + 0.5) / vec2<f32>(size);
-    let d = textureLoad(depth, texel, 0);
-    let p = params.inv_proj * vec4<f32>(ndc_from_uv(uv), d, 1.0);
-    return p.xyz / p.w;
+// The world normal of what the final image shows at `texel`: the scene where it lies in
+// front of the water (or where there is no water), else the water.
+fn shown_normal(texel: vec2<i32>) -> vec3<f32> {
+    let scene = textureLoad(scene_depth, texel, 0);
+    let water = textureLoad(surface_position, texel, 0).w > 0.5;
+    if scene < 1.0 && (!water || scene <= textureLoad(depth, texel, 0)) {
+        return textureLoad(scene_normal, texel, 0).xyz;
+    }
+    if water {
+        return textureLoad(surface_normal, texel, 0).xyz;
+    }
+    return vec3<f32>(0.0);
 }
 
-// Geometric normal from the depth target: one-sided differences on each axis, taking the
-// side whose depth is closer so that silhouettes do not mix foreground and background.
-fn depth_normal(texel: vec2<i32>, size: vec2<u32>) -> vec3<f32> {
-    let last = vec2<i32>(size) - 1;
-    let p = view_position(texel, size);
-    let right = view_position(min(texel + vec2<i32>(1, 0), last), size);
-    let left = view_position(max(texel - vec2<i32>(1, 0), vec2<i32>(0)), size);
-    let down = view_position(min(texel + vec2<i32>(0, 1), last), size);
-    let up = view_position(max(texel - vec2<i32>(0, 1), vec2<i32>(0)), size);
-    let dx = select(p - left, right - p, abs(right.z - p.z) < abs(p.z - left.z));
-    let dy = select(p - up, down - p, abs(down.z - p.z) < abs(p.z - up.z));
-    // Texel y grows downward, so cross(dx, dy) points away from the eye: flip it.
-    var n = -cross(dx, dy);
-    if dot(n, n) < 1e-20 {
-        return vec3<f32>(0.0);
+// Brightness of NDC depth `d` seen at `uv`: log scale from 1 m (white) to the far plane
+// (black), so that a boat metres away and water kilometres away both get grey levels.
+fn depth_grey(uv: vec2<f32>, d: f32) -> vec3<f32> {
+    if d >= 1.0 {
+        return vec3<f32>(0.0); // sky: nothing was drawn
     }
-    n = normalize(n);
-    return normalize((params.inv_view * vec4<f32>(n, 0.0)).xyz);
+    let p = params.inv_proj * vec4<f32>(ndc_from_uv(uv), d, 1.0);
+    let distance = -p.z / p.w;
+    let t = log(max(distance, 1.0)) / log(max(params.far, 1.001));
+    return vec3<f32>(1.0 - clamp(t, 0.0, 1.0));
+}
+
+// The pyramid level's min depth over the cell under `uv`.
+fn pyramid_grey(uv: vec2<f32>) -> vec3<f32> {
+    let level = pyramid_layout.levels[min(params.pyramid_level, pyramid_layout.count - 1u)];
+    let cells = vec2<f32>(level.yz);
+    let cell = vec2<u32>(clamp(floor(uv * cells), vec2<f32>(0.0), cells - 1.0));
+    return depth_grey(uv, pyramid[level.x + cell.y * level.y + cell.x]);
 }
 
 fn debug_color(uv: vec2<f32>) -> vec3<f32> {
     let color = textureSampleLevel(final_color, color_sampler, uv, 0.0).rgb;
-    if params.mode == 0u {
+    if params.mode == VIEW_FINAL {
         return color;
     }
     let size = textureDimensions(depth);
     let texel = texel_of(uv, size);
-    if params.mode == 6u || params.mode == 7u {
-        let d = textureLoad(depth, texel, 0);
-        if d >= 1.0 {
-            return vec3<f32>(0.0); // sky: nothing was drawn
-        }
-        if params.mode == 7u {
-            return depth_normal(texel, size) * 0.5 + 0.5;
-        }
-        // Log scale from 1 m (white) to the far plane (black): a boat metres away and water
-        // kilometres away both get a share of the grey levels.
-        let distance = -view_position(texel, size).z;
-        let t = log(max(distance, 1.0)) / log(max(params.far, 1.001));
-        return vec3<f32>(1.0 - clamp(t, 0.0, 1.0));
+    if params.mode == VIEW_DEPTH {
+        return depth_grey((vec2<f32>(texel) + 0.5) / vec2<f32>(size), textureLoad(depth, texel, 0));
+    }
+    if params.mode == VIEW_NORMALS {
+        let n = shown_normal(texel);
+        return select(n * 0.5 + 0.5, vec3<f32>(0.0), all(n == vec3<f32>(0.0)));
+    }
+    if params.mode == VIEW_PYRAMID {
+        return pyramid_grey(uv);
     }
     let debug_texel = texel_of(uv, textureDimensions(aux));
     let a = textureLoad(aux, debug_texel, 0);
@@ -135,19 +147,19 @@ fn debug_color(uv: vec2<f32>) -> vec3<f32> {
     let r = textureLoad(reflection, debug_texel, 0);
     let hit = r.a > 0.0;
     switch params.mode {
-        case 1u: {
+        case VIEW_REFLECTION: {
             return r.rgb;
         }
-        case 2u: {
+        case VIEW_HIT_MASK: {
             return select(vec3<f32>(0.8, 0.08, 0.05), vec3<f32>(0.1, 0.8, 0.1), hit);
         }
-        case 3u: {
+        case VIEW_COVERAGE: {
             return vec3<f32>(r.a);
         }
-        case 4u: {
+        case VIEW_FETCH_HEAT: {
             return heat(a.z / max(params.max_fetches, 1.0));
         }
-        case 5u: {
+        case VIEW_HIT_DISTANCE: {
             return select(vec3<f32>(0.0), heat(a.y / max(params.max_distance, 1e-6)), hit);
         }
         default: {

@@ -10,11 +10,13 @@ struct Wave {
 };
 
 struct Water {
-    waves: array<Wave, 8>,
+    waves: array<Wave, MAX_WAVES>,
     wave_count: u32,
     time: f32,
     reflectivity: f32,
     shininess: f32,
+    // x: 1 for Schlick's Fresnel, else the constant reflectivity; y: F0.
+    fresnel: vec4<f32>,
     // rgb: body colour; a: diffuse k_d.
     color_diffuse: vec4<f32>,
     // rgb: specular colour M_S; a: k_S.

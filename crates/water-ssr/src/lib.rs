@@ -1,9 +1,11 @@
 //! # water-ssr
 //!
-//! Real-time water reflections with screen-space reflections (SSR) on wgpu: the three-pass
-//! method of the seed report (scene into an offscreen colour + depth target, water with a
-//! view-space ray march and binary-search refinement reading it, scene again on top), a
-//! Gerstner-wave water surface lit with Blinn-Phong, and a baked sky for what SSR cannot see.
+//! Real-time water reflections with screen-space reflections (SSR) on wgpu
+//! (`docs/method.md`): the scene into an offscreen colour, normal and depth target; the
+//! water's surface; a depth pyramid and a reflection trace (the seed's linear march,
+//! screen-space DDA or Hi-Z, [`TraceMethod`]) with hit validation; the water shaded with
+//! Blinn-Phong and Schlick's Fresnel over a baked sky for what SSR cannot see; the scene
+//! again on top.
 //!
 //! [`Renderer`] draws the embedded boat scene (or any [`Scene`]) into any texture view.
 //! [`passes::WaterPass`] is the SSR water on its own, for any wgpu program that already
@@ -29,14 +31,22 @@
 //! ) {
 //!     let water = WaterSettings::default();
 //!     // Once:
-//!     let pass = WaterPass::new(device, queue, wgpu::TextureFormat::Rgba8UnormSrgb, &water);
-//!     // After creating or resizing your targets:
-//!     let inputs = WaterInputs { scene_color: my_scene_color, scene_depth: my_scene_depth, clip_depth: None, environment: my_sky_cube };
+//!     let mut pass = WaterPass::new(device, queue, wgpu::TextureFormat::Rgba8UnormSrgb, &water);
+//!     // After creating or resizing your targets (this also makes the pass's own targets):
+//!     let inputs = WaterInputs {
+//!         size,
+//!         scene_color: my_scene_color,
+//!         scene_depth: my_scene_depth,
+//!         scene_normal: None, // camera-facing normals, if you have them, for the back-face test
+//!         clip_depth: None,
+//!         environment: my_sky_cube,
+//!     };
 //!     let bindings = pass.bind(device, &inputs);
 //!     // Every frame:
 //!     let (sun, sky, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
-//!     pass.prepare(queue, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr });
-//!     pass.record(encoder, &bindings, &WaterTargets { color: frame, depth: frame_depth, debug: None }, None);
+//!     pass.prepare(queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr });
+//!     let targets = WaterTargets { color: frame, depth: frame_depth, debug: None };
+//!     pass.record(encoder, &bindings, &targets, Default::default());
 //! }
 //! ```
 
@@ -61,7 +71,7 @@ pub use camera::Camera;
 pub use context::GpuContext;
 pub use error::{ContextError, ReadbackError, RendererError, SettingsError, SizeError};
 pub use offscreen::{Offscreen, OFFSCREEN_FORMAT};
-pub use renderer::{FrameInput, Renderer, RendererConfig, PASS_NAMES};
+pub use renderer::{FrameInput, FramePass, Renderer, RendererConfig, PASS_NAMES};
 pub use scene::{Mesh, Scene, Vertex};
-pub use settings::{SkySettings, SsrSettings, SunSettings, WaterSettings, Wave, MAX_WAVES};
+pub use settings::{HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, WaterSettings, Wave, MAX_WAVES};
 pub use timing::PassTimings;

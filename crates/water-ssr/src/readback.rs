@@ -1,6 +1,6 @@
 //! Copying textures back to the CPU, for PNG output, tests and the reference comparison.
 
-use crate::error::ReadbackError;
+pub use crate::error::ReadbackError;
 
 /// The pixels of a texture read back to the CPU, tightly packed, row after row.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,8 +46,57 @@ pub fn read_rgba16f(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::
     Ok(Image { width: raw.width, height: raw.height, data })
 }
 
+/// One channel of a texture read back to the CPU, row after row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` values.
+    pub data: Vec<f32>,
+}
+
+impl ScalarImage {
+    /// The value at pixel (`x`, `y`).
+    pub fn at(&self, x: u32, y: u32) -> f32 {
+        self.data[(y * self.width + x) as usize]
+    }
+}
+
+/// Reads mip `level` of an `R32Float` or `Depth32Float` texture.
+pub fn read_r32f(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture, level: u32) -> Result<ScalarImage, ReadbackError> {
+    let aspect = match texture.format() {
+        wgpu::TextureFormat::R32Float => wgpu::TextureAspect::All,
+        wgpu::TextureFormat::Depth32Float => wgpu::TextureAspect::DepthOnly,
+        other => return Err(ReadbackError::UnsupportedFormat(other)),
+    };
+    let raw = read_level(device, queue, texture, 4, level, aspect)?;
+    Ok(ScalarImage { width: raw.width, height: raw.height, data: bytemuck::pod_collect_to_vec(&raw.data) })
+}
+
+/// Reads an `Rgba32Float` texture.
+pub fn read_rgba32f(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Image<f32>, ReadbackError> {
+    if texture.format() != wgpu::TextureFormat::Rgba32Float {
+        return Err(ReadbackError::UnsupportedFormat(texture.format()));
+    }
+    let raw = read_raw(device, queue, texture, 16)?;
+    Ok(Image { width: raw.width, height: raw.height, data: bytemuck::pod_collect_to_vec(&raw.data) })
+}
+
 fn read_raw(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture, texel: u32) -> Result<Image<u8>, ReadbackError> {
-    let (width, height) = (texture.width(), texture.height());
+    read_level(device, queue, texture, texel, 0, wgpu::TextureAspect::All)
+}
+
+fn read_level(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    texel: u32,
+    level: u32,
+    aspect: wgpu::TextureAspect,
+) -> Result<Image<u8>, ReadbackError> {
+    let (width, height) = ((texture.width() >> level).max(1), (texture.height() >> level).max(1));
     let row = width * texel;
     let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -58,14 +107,24 @@ fn read_raw(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture,
     });
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback::encoder") });
     encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
+        wgpu::TexelCopyTextureInfo { texture, mip_level: level, origin: wgpu::Origin3d::ZERO, aspect },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) },
         },
-        texture.size(),
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
     );
     queue.submit([encoder.finish()]);
+    let mapped = map_buffer(device, &buffer)?;
+    let mut data = Vec::with_capacity((row * height) as usize);
+    for r in 0..height as usize {
+        data.extend_from_slice(&mapped[r * padded as usize..][..row as usize]);
+    }
+    Ok(Image { width, height, data })
+}
+
+/// Waits for the GPU and returns the contents of a `MAP_READ` buffer.
+pub(crate) fn map_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, ReadbackError> {
     let slice = buffer.slice(..);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -73,12 +132,7 @@ fn read_raw(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture,
     });
     device.poll(wgpu::PollType::wait_indefinitely())?;
     rx.recv().map_err(|_| ReadbackError::Map(wgpu::BufferAsyncError))??;
-    let mapped = slice.get_mapped_range().map_err(|_| ReadbackError::Map(wgpu::BufferAsyncError))?;
-    let mut data = Vec::with_capacity((row * height) as usize);
-    for r in 0..height as usize {
-        data.extend_from_slice(&mapped[r * padded as usize..][..row as usize]);
-    }
-    drop(mapped);
+    let data = slice.get_mapped_range().map_err(|_| ReadbackError::Map(wgpu::BufferAsyncError))?.to_vec();
     buffer.unmap();
-    Ok(Image { width, height, data })
+    Ok(data)
 }

@@ -1,18 +1,77 @@
-//! The boat scene's frame: the seed's three passes plus the sky and the water clip,
-//! recorded in data-flow order into one encoder.
+//! The boat scene's frame: boat, clip cap, sky, water surface, depth pyramid, trace, water
+//! shading and the boat again, recorded in data-flow order into one encoder
+//! (`docs/method.md`, "Passes").
 
 use crate::camera::Camera;
 use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
-use crate::passes::{BoatPass, SkyPass, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets};
+use crate::passes::{BoatPass, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
 use crate::scene::Scene;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::SceneTargets;
 use crate::timing::{GpuTimer, PassTimings};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
 
+/// The timed passes of a frame, in recording order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FramePass {
+    /// The boat into the offscreen colour, normal and depth targets.
+    Boat,
+    /// The hull's water-clip cap.
+    Clip,
+    /// The sky into the output.
+    Sky,
+    /// The water grid into position, normal and depth.
+    WaterSurface,
+    /// The min-depth pyramid (empty unless the method is Hi-Z).
+    Pyramid,
+    /// The reflection trace.
+    Trace,
+    /// The water's shading into the output.
+    WaterShade,
+    /// The boat over the water.
+    Overlay,
+}
+
+impl FramePass {
+    /// Every pass, in recording order.
+    pub const ALL: [FramePass; 8] = [
+        FramePass::Boat,
+        FramePass::Clip,
+        FramePass::Sky,
+        FramePass::WaterSurface,
+        FramePass::Pyramid,
+        FramePass::Trace,
+        FramePass::WaterShade,
+        FramePass::Overlay,
+    ];
+
+    /// Name in timings and reports.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FramePass::Boat => "boat",
+            FramePass::Clip => "clip",
+            FramePass::Sky => "sky",
+            FramePass::WaterSurface => "water surface",
+            FramePass::Pyramid => "pyramid",
+            FramePass::Trace => "trace",
+            FramePass::WaterShade => "water shade",
+            FramePass::Overlay => "overlay",
+        }
+    }
+}
+
 /// Names of the timed passes, in recording order.
-pub const PASS_NAMES: [&str; 5] = ["boat", "clip", "sky", "water", "overlay"];
+pub const PASS_NAMES: [&str; 8] = [
+    FramePass::Boat.name(),
+    FramePass::Clip.name(),
+    FramePass::Sky.name(),
+    FramePass::WaterSurface.name(),
+    FramePass::Pyramid.name(),
+    FramePass::Trace.name(),
+    FramePass::WaterShade.name(),
+    FramePass::Overlay.name(),
+];
 
 /// How a [`Renderer`] is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +185,12 @@ impl Renderer {
         &self.targets
     }
 
+    /// The water pass's size-dependent targets of the last frame: surface position and
+    /// normal, the trace's outputs and the depth pyramid.
+    pub fn water_targets(&self) -> &WaterBindings {
+        &self.water_bindings
+    }
+
     /// Records one frame into `encoder`, drawing into `output` (of the configured format and
     /// size). Uniforms are uploaded through the queue, so submit before the next `render`.
     pub fn render(&mut self, encoder: &mut wgpu::CommandEncoder, output: &wgpu::TextureView, frame: &FrameInput) {
@@ -138,6 +203,7 @@ impl Renderer {
         self.sky.prepare(&self.queue, &camera);
         self.water.prepare(
             &self.queue,
+            &self.water_bindings,
             &WaterFrame {
                 camera: &frame.camera,
                 size: (w, h),
@@ -150,15 +216,23 @@ impl Renderer {
         );
 
         let t = &self.targets;
-        let ts = |i: usize| self.timer.as_ref().map(|timer| timer.pass(i));
-        // boat -> scene colour + depth; cap -> clip depth; sky -> output;
-        // water (reads scene colour, depth, clip depth, sky) -> output; boat -> output.
-        self.boat.record_scene(encoder, &t.scene_color.view, &t.scene_depth.view, ts(0));
-        self.boat.record_clip(encoder, &t.clip_depth.view, ts(1));
-        self.sky.record(encoder, output, ts(2));
+        let ts = |p: FramePass| self.timer.as_ref().map(|timer| timer.pass(p as usize));
+        let cts = |p: FramePass| self.timer.as_ref().map(|timer| timer.compute_pass(p as usize));
+        // boat -> scene colour, normal, depth; cap -> clip depth; sky -> output;
+        // water surface -> position, normal, depth; scene depth -> pyramid;
+        // (pyramid, scene normal, water surface) -> trace -> hit texture;
+        // (hit texture, scene colour, sky) -> water shading -> output; boat -> output.
+        self.boat.record_scene(encoder, &t.scene_color.view, &t.scene_normal.view, &t.scene_depth.view, ts(FramePass::Boat));
+        self.boat.record_clip(encoder, &t.clip_depth.view, ts(FramePass::Clip));
+        self.sky.record(encoder, output, ts(FramePass::Sky));
         let debug = t.debug.as_ref().map(|d| (&d.reflection.view, &d.aux.view));
-        self.water.record(encoder, &self.water_bindings, &WaterTargets { color: output, depth: &t.output_depth.view, debug }, ts(3));
-        self.boat.record_overlay(encoder, output, &t.output_depth.view, ts(4));
+        let timestamps = WaterTimestamps {
+            surface: ts(FramePass::WaterSurface),
+            ssr: SsrTimestamps { pyramid: cts(FramePass::Pyramid), trace: cts(FramePass::Trace) },
+            shade: ts(FramePass::WaterShade),
+        };
+        self.water.record(encoder, &self.water_bindings, &WaterTargets { color: output, depth: &t.output_depth.view, debug }, timestamps);
+        self.boat.record_overlay(encoder, output, &t.output_depth.view, ts(FramePass::Overlay));
         if let Some(timer) = &self.timer {
             timer.resolve(encoder);
         }
@@ -175,8 +249,10 @@ fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, 
     water.bind(
         device,
         &WaterInputs {
+            size: targets.size,
             scene_color: &targets.scene_color.view,
             scene_depth: &targets.scene_depth.view,
+            scene_normal: Some(&targets.scene_normal.view),
             clip_depth: Some(&targets.clip_depth.view),
             environment: sky.cube_view(),
         },

@@ -9,36 +9,198 @@ use crate::error::SettingsError;
 /// Most waves a water surface can sum; the uniform array in `gerstner.wgsl` has this length.
 pub const MAX_WAVES: usize = 8;
 
-/// Screen-space reflection tracing: the seed's view-space linear march with binary refinement.
+/// How reflected rays are traced against the depth buffer (`docs/method.md`, "Tracing").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum TraceMethod {
+    /// The seed's view-space linear march with a depth bias and binary-search refinement.
+    /// Reach: `max_steps * step_size` metres. Cost: one depth fetch per step, every step for
+    /// a miss.
+    Linear,
+    /// Perspective-correct screen-space DDA (McGuire & Mara 2014): one depth fetch per
+    /// `stride` pixels, up to the screen edge.
+    Dda,
+    /// Hierarchical tracing over a min-depth pyramid: empty space is crossed a whole mip cell
+    /// at a time, up to the screen edge. The default: the fewest fetches and the best
+    /// agreement with the reference (`docs/quality.md`).
+    #[default]
+    HiZ,
+}
+
+impl TraceMethod {
+    /// Every method, in report order.
+    pub const ALL: [TraceMethod; 3] = [TraceMethod::Linear, TraceMethod::Dda, TraceMethod::HiZ];
+
+    /// Name on command lines and in scene files and results.
+    pub fn name(self) -> &'static str {
+        match self {
+            TraceMethod::Linear => "linear",
+            TraceMethod::Dda => "dda",
+            TraceMethod::HiZ => "hiz",
+        }
+    }
+
+    /// The method called `name` (see [`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// One line for menus and reports.
+    pub fn description(self) -> &'static str {
+        match self {
+            TraceMethod::Linear => "view-space linear march, depth bias, binary-search refinement (the seed)",
+            TraceMethod::Dda => "perspective-correct screen-space DDA with stride, jitter and thickness (McGuire & Mara 2014)",
+            TraceMethod::HiZ => "hierarchical min-depth pyramid traversal to the screen edge",
+        }
+    }
+
+    /// The shader constant that selects this method (`METHOD_*` in the generated WGSL).
+    pub(crate) fn code(self) -> u32 {
+        match self {
+            TraceMethod::Linear => 0,
+            TraceMethod::Dda => 1,
+            TraceMethod::HiZ => 2,
+        }
+    }
+}
+
+impl std::fmt::Display for TraceMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Tests that refuse or weaken doubtful hits, for every method (`docs/method.md`, "Hit
+/// validation"). Each can be switched off to show the seed's behaviour; [`Self::off`] turns
+/// them all off. Their cost is a few arithmetic operations and at most one extra texture read
+/// per pixel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HitValidation {
+    /// Refuse samples outside the screen. Off: off-screen samples read the nearest edge
+    /// texel (clamp to edge), so rays leaving the screen hit a stretched copy of its edge.
+    pub offscreen: bool,
+    /// Refuse hits on the background (depth at the far plane: nothing was drawn there).
+    pub background: bool,
+    /// Refuse hits on surfaces seen from behind: `dot(n, ray) > 0` with `n` the hit surface's
+    /// camera-facing normal. This removes the inside of an open hull showing in the water
+    /// when seen from above. Needs the scene's normal target; without one it does nothing.
+    pub backfaces: bool,
+    /// Weigh each hit by how close the ray passed to the surface:
+    /// `(1 - smoothstep(0, thickness, gap))^2`, `gap` the depth difference in metres.
+    pub confidence: bool,
+    /// Fade hits within this fraction of the screen size from its edge, in [0, 0.5]; 0 = off.
+    pub edge_fade: f32,
+    /// Fade hits farther than this along the ray, in metres, in [0, 100000]: from full at
+    /// 0.8x this distance to none at 1x; 0 = off.
+    pub distance_fade: f32,
+    /// Fade rays that point back toward the camera: full up to this view-space z component of
+    /// the unit ray, none at 1; in [0, 1], 1 = off. Such rays meet the back of what the camera
+    /// sees, which the depth buffer does not hold.
+    pub camera_fade: f32,
+}
+
+impl Default for HitValidation {
+    fn default() -> Self {
+        Self { offscreen: true, background: true, backfaces: true, confidence: true, edge_fade: 0.03, distance_fade: 0.0, camera_fade: 1.0 }
+    }
+}
+
+impl HitValidation {
+    /// Every test off: the seed's behaviour.
+    pub fn off() -> Self {
+        Self {
+            offscreen: false,
+            background: false,
+            backfaces: false,
+            confidence: false,
+            edge_fade: 0.0,
+            distance_fade: 0.0,
+            camera_fade: 1.0,
+        }
+    }
+
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        range("ssr.validation.edge_fade", self.edge_fade, 0.0, 0.5)?;
+        range("ssr.validation.distance_fade", self.distance_fade, 0.0, 100_000.0)?;
+        range("ssr.validation.camera_fade", self.camera_fade, 0.0, 1.0)?;
+        Ok(())
+    }
+}
+
+/// Screen-space reflection tracing: the method, its parameters and hit validation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SsrSettings {
     /// Trace reflections at all. Off: every reflection shows the sky (environment map only).
     pub enabled: bool,
-    /// Linear march iterations per water pixel. Range 1..=4096. Cost: linear in this, one depth
-    /// fetch per step; the dominant cost of the water pass.
+    /// The tracing method.
+    pub method: TraceMethod,
+    /// [`TraceMethod::Linear`]: march iterations per water pixel. Range 1..=4096. Cost: linear
+    /// in this, one depth fetch per step.
     pub max_steps: u32,
-    /// Length of one march step along the reflected ray, in view-space metres. Range
-    /// (0, 100]. Reach is `max_steps * step_size`; larger steps skip thin geometry.
+    /// [`TraceMethod::Linear`]: length of one march step along the reflected ray, in
+    /// view-space metres. Range (0, 100]. Reach is `max_steps * step_size`; larger steps skip
+    /// thin geometry.
     pub step_size: f32,
-    /// Hit threshold δ of the seed: a sample hits when `|z(x) - d(x_s)| < bias`, in metres.
-    /// Range (0, 100]. Too small: rays step over surfaces (holes); too large: false hits
-    /// behind silhouettes.
+    /// [`TraceMethod::Linear`]: the seed's hit threshold δ: a sample hits when
+    /// `|z(x) - d(x_s)| < bias`, in metres. Range (0, 100]. Too small: rays step over
+    /// surfaces (holes); too large: false hits behind silhouettes.
     pub bias: f32,
-    /// Run the binary-search refinement after the first hit (the seed's Fig. 5).
+    /// [`TraceMethod::Linear`]: run the binary-search refinement after the first hit.
     pub refine: bool,
-    /// Refinement iterations, each halving the step. Range 0..=64. Cost: one depth fetch each.
+    /// [`TraceMethod::Linear`]: refinement iterations, each halving the step. Range 0..=64.
+    /// Cost: one depth fetch each.
     pub refine_steps: u32,
-    /// Smaller threshold that ends the refinement early, in metres. Range (0, bias].
+    /// [`TraceMethod::Linear`]: smaller threshold that ends the refinement early, in metres.
+    /// Range (0, bias].
     pub refine_bias: f32,
+    /// [`TraceMethod::Dda`] and [`TraceMethod::HiZ`]: assumed thickness of every surface in
+    /// the depth buffer, in metres. Range (0, 100]. A ray counts as hitting when it passes at
+    /// most this far behind the surface; it also scales the confidence fade.
+    pub thickness: f32,
+    /// [`TraceMethod::Dda`]: pixels advanced per step along the major axis. Range 1..=64.
+    /// Cost: fetches fall as 1/stride; a hit is refined pixel by pixel (at most `stride - 1`
+    /// more fetches).
+    pub stride: u32,
+    /// [`TraceMethod::Dda`]: per-pixel offset of the first step, as a fraction of `stride`,
+    /// in [0, 1]. Hides the banding of large strides behind noise; 0 = off.
+    pub jitter: f32,
+    /// [`TraceMethod::Dda`] and [`TraceMethod::HiZ`]: most loop iterations per ray. Range
+    /// 1..=8192. A ray still going when they run out misses.
+    pub max_iterations: u32,
+    /// [`TraceMethod::HiZ`]: iterations walked at the finest level before the traversal may
+    /// climb the pyramid, in 0..=16. They find contact hits next to the ray's origin.
+    pub hiz_start_steps: u32,
+    /// Tests that refuse or weaken doubtful hits.
+    pub validation: HitValidation,
 }
 
 impl Default for SsrSettings {
     fn default() -> Self {
-        Self { enabled: true, max_steps: 160, step_size: 0.08, bias: 0.12, refine: true, refine_steps: 8, refine_bias: 0.01 }
+        Self {
+            enabled: true,
+            method: TraceMethod::default(),
+            max_steps: 160,
+            step_size: 0.08,
+            bias: 0.12,
+            refine: true,
+            refine_steps: 8,
+            refine_bias: 0.01,
+            thickness: 0.8,
+            stride: 2,
+            jitter: 0.0,
+            max_iterations: 400,
+            hiz_start_steps: 2,
+            validation: HitValidation::default(),
+        }
     }
 }
 
 impl SsrSettings {
+    /// The seed's method exactly: the linear march with every hit-validation step off.
+    pub fn seed() -> Self {
+        Self { method: TraceMethod::Linear, validation: HitValidation::off(), ..Self::default() }
+    }
+
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<(), SettingsError> {
         int_range("ssr.max_steps", self.max_steps, 1, 4096)?;
@@ -46,7 +208,12 @@ impl SsrSettings {
         positive("ssr.bias", self.bias, 100.0)?;
         int_range("ssr.refine_steps", self.refine_steps, 0, 64)?;
         positive("ssr.refine_bias", self.refine_bias, self.bias)?;
-        Ok(())
+        positive("ssr.thickness", self.thickness, 100.0)?;
+        int_range("ssr.stride", self.stride, 1, 64)?;
+        range("ssr.jitter", self.jitter, 0.0, 1.0)?;
+        int_range("ssr.max_iterations", self.max_iterations, 1, 8192)?;
+        int_range("ssr.hiz_start_steps", self.hiz_start_steps, 0, 16)?;
+        self.validation.validate()
     }
 }
 
@@ -100,8 +267,14 @@ pub struct WaterSettings {
     pub specular_color: [f32; 3],
     /// Blinn-Phong exponent m, in [1, 10000]. Higher = tighter sun glint.
     pub shininess: f32,
-    /// Weight of the reflected colour (SSR hit or sky) added to the water, in [0, 1].
+    /// Weight of the reflected colour (SSR hit or sky) added to the water, in [0, 1], when
+    /// `fresnel` is off (the seed's constant factor).
     pub reflectivity: f32,
+    /// Weight the reflection by Schlick's Fresnel term `F0 + (1 - F0)(1 - n.v)^5` instead of
+    /// the constant `reflectivity`: faint looking down, a mirror at grazing angles.
+    pub fresnel: bool,
+    /// Reflectance at normal incidence F0 of Schlick's term, in [0, 1]; water is about 0.02.
+    pub fresnel_f0: f32,
     /// Grid cells per side of the water mesh, in [8, 2048]. Cost: `(n+1)^2` vertices each
     /// running the wave sum; spacing grows with distance so the grid reaches `extent`.
     pub grid_resolution: u32,
@@ -125,6 +298,8 @@ impl Default for WaterSettings {
             specular_color: [1.0, 1.0, 1.0],
             shininess: 400.0,
             reflectivity: 0.8,
+            fresnel: true,
+            fresnel_f0: 0.02,
             grid_resolution: 512,
             extent: 4000.0,
         }
@@ -159,6 +334,7 @@ impl WaterSettings {
         color("water.specular_color", self.specular_color)?;
         range("water.shininess", self.shininess, 1.0, 10_000.0)?;
         range("water.reflectivity", self.reflectivity, 0.0, 1.0)?;
+        range("water.fresnel_f0", self.fresnel_f0, 0.0, 1.0)?;
         int_range("water.grid_resolution", self.grid_resolution, 8, 2048)?;
         range("water.extent", self.extent, 1.0, 100_000.0)?;
         Ok(())

@@ -6,6 +6,10 @@ use crate::error::SizeError;
 pub const SCENE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// Format of every depth target.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Format of the scene's camera-facing normals (the trace's back-face test).
+pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the water's world position, read by the trace and the shading.
+pub const POSITION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Format of the debug outputs (reflection layer, trace data).
 pub const DEBUG_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
@@ -20,14 +24,28 @@ pub struct Target {
 impl Target {
     /// A sampled, copyable render target; `label` names it in validation messages.
     pub fn new(device: &wgpu::Device, label: &str, size: (u32, u32), format: wgpu::TextureFormat) -> Self {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        Self::with_mips(device, label, size, format, usage, 1)
+    }
+
+    /// A texture of `usage` with `mips` levels (at most the full chain of `size`); its view
+    /// covers them all.
+    pub fn with_mips(
+        device: &wgpu::Device,
+        label: &str,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+        mips: u32,
+    ) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
             size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
-            mip_level_count: 1,
+            mip_level_count: mips,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+            usage,
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
@@ -51,6 +69,8 @@ pub struct SceneTargets {
     pub scene_color: Target,
     /// Pass 1 depth.
     pub scene_depth: Target,
+    /// Pass 1 normals: world space, facing the camera, zero where nothing was drawn.
+    pub scene_normal: Target,
     /// Depth of the hull openings; water behind it is not drawn.
     pub clip_depth: Target,
     /// Depth of the final image (water, then boat).
@@ -67,6 +87,7 @@ impl SceneTargets {
             size,
             scene_color: Target::new(device, "SceneTargets::scene_color", size, SCENE_COLOR_FORMAT),
             scene_depth: Target::new(device, "SceneTargets::scene_depth", size, DEPTH_FORMAT),
+            scene_normal: Target::new(device, "SceneTargets::scene_normal", size, NORMAL_FORMAT),
             clip_depth: Target::new(device, "SceneTargets::clip_depth", size, DEPTH_FORMAT),
             output_depth: Target::new(device, "SceneTargets::output_depth", size, DEPTH_FORMAT),
             debug: debug.then(|| DebugTargets {

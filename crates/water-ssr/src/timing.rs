@@ -14,7 +14,7 @@ impl PassTimings {
     }
 }
 
-/// Timestamp queries written at the start and end of each named render pass.
+/// Timestamp queries written at the start and end of each named render or compute pass.
 pub struct GpuTimer {
     names: Vec<&'static str>,
     queries: wgpu::QuerySet,
@@ -44,6 +44,15 @@ impl GpuTimer {
     /// Timestamp writes for pass number `index` (its position in `names`).
     pub fn pass(&self, index: usize) -> wgpu::RenderPassTimestampWrites<'_> {
         wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(2 * index as u32),
+            end_of_pass_write_index: Some(2 * index as u32 + 1),
+        }
+    }
+
+    /// Timestamp writes for compute pass number `index` (its position in `names`).
+    pub fn compute_pass(&self, index: usize) -> wgpu::ComputePassTimestampWrites<'_> {
+        wgpu::ComputePassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(2 * index as u32),
             end_of_pass_write_index: Some(2 * index as u32 + 1),

@@ -5,6 +5,8 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
 use crate::camera::Camera;
+#[cfg(test)]
+use crate::settings::HitValidation;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings, MAX_WAVES};
 use crate::waves;
 
@@ -95,6 +97,8 @@ pub struct WaterUniform {
     pub reflectivity: f32,
     /// Blinn-Phong exponent m.
     pub shininess: f32,
+    /// x: 1 for Schlick's Fresnel (else the constant reflectivity), y: F0; zw padding.
+    pub fresnel: [f32; 4],
     /// Body colour (rgb) and diffuse coefficient k_d (a).
     pub color_diffuse: [f32; 4],
     /// Specular colour M_S (rgb) and coefficient k_S (a).
@@ -115,18 +119,40 @@ impl WaterUniform {
             time,
             reflectivity: water.reflectivity,
             shininess: water.shininess,
+            fresnel: [f32::from(u8::from(water.fresnel)), water.fresnel_f0, 0.0, 0.0],
             color_diffuse: Vec3::from(water.color).extend(water.diffuse).to_array(),
             specular: Vec3::from(water.specular_color).extend(water.specular).to_array(),
         }
     }
 }
 
-/// Bit of [`SsrUniform::flags`]: tracing is on.
-pub const SSR_ENABLED: u32 = 1;
-/// Bit of [`SsrUniform::flags`]: binary refinement is on.
-pub const SSR_REFINE: u32 = 2;
+/// Bits of [`SsrUniform::flags`]. The WGSL constants of the same names are generated from
+/// these ([`crate::shaders::ssr_constants`]), so the two cannot drift apart.
+pub mod ssr_flags {
+    /// Tracing is on.
+    pub const ENABLED: u32 = 1;
+    /// The linear march's binary refinement is on.
+    pub const REFINE: u32 = 2;
+    /// Off-screen samples are refused (else clamped to the edge).
+    pub const REJECT_OFFSCREEN: u32 = 4;
+    /// Hits on the background are refused.
+    pub const REJECT_BACKGROUND: u32 = 8;
+    /// Hits on back faces are refused.
+    pub const REJECT_BACKFACES: u32 = 16;
+    /// Hits are weighed by the thickness confidence.
+    pub const CONFIDENCE: u32 = 32;
+    /// Every flag, with its WGSL name.
+    pub const ALL: [(&str, u32); 6] = [
+        ("SSR_ENABLED", ENABLED),
+        ("SSR_REFINE", REFINE),
+        ("SSR_REJECT_OFFSCREEN", REJECT_OFFSCREEN),
+        ("SSR_REJECT_BACKGROUND", REJECT_BACKGROUND),
+        ("SSR_REJECT_BACKFACES", REJECT_BACKFACES),
+        ("SSR_CONFIDENCE", CONFIDENCE),
+    ];
+}
 
-/// `struct Ssr` in `water.wgsl`.
+/// `struct Ssr` in `ssr/common.wgsl`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct SsrUniform {
@@ -134,32 +160,63 @@ pub struct SsrUniform {
     pub max_steps: u32,
     /// Binary refinement iterations (0 when refinement is off).
     pub refine_steps: u32,
-    /// [`SSR_ENABLED`] | [`SSR_REFINE`].
+    /// [`ssr_flags`] bits.
     pub flags: u32,
-    /// Padding to 16 bytes.
-    pub _pad0: u32,
-    /// Step length, view-space metres.
+    /// DDA stride in pixels.
+    pub stride: u32,
+    /// Linear step length, view-space metres.
     pub step_size: f32,
-    /// Hit threshold δ, metres.
+    /// Linear hit threshold δ, metres.
     pub bias: f32,
-    /// Refinement threshold, metres.
+    /// Linear refinement threshold, metres.
     pub refine_bias: f32,
+    /// Surface thickness, metres.
+    pub thickness: f32,
+    /// DDA and Hi-Z iteration cap.
+    pub max_iterations: u32,
+    /// Hi-Z single-texel steps before the traversal.
+    pub hiz_start_steps: u32,
+    /// Mip levels of the depth pyramid (set per frame by the trace pass).
+    pub pyramid_levels: u32,
+    /// DDA start jitter, fraction of the stride.
+    pub jitter: f32,
+    /// Edge fade width, fraction of the screen.
+    pub edge_fade: f32,
+    /// Distance fade end, metres (0 = off).
+    pub distance_fade: f32,
+    /// View-space z of the ray where the toward-camera fade starts (1 = off).
+    pub camera_fade: f32,
     /// Padding to 16 bytes.
-    pub _pad1: f32,
+    pub _pad: f32,
 }
 
 impl From<&SsrSettings> for SsrUniform {
     fn from(s: &SsrSettings) -> Self {
-        let flags = if s.enabled { SSR_ENABLED } else { 0 } | if s.refine { SSR_REFINE } else { 0 };
+        let v = &s.validation;
+        let bit = |on: bool, b: u32| if on { b } else { 0 };
+        let flags = bit(s.enabled, ssr_flags::ENABLED)
+            | bit(s.refine, ssr_flags::REFINE)
+            | bit(v.offscreen, ssr_flags::REJECT_OFFSCREEN)
+            | bit(v.background, ssr_flags::REJECT_BACKGROUND)
+            | bit(v.backfaces, ssr_flags::REJECT_BACKFACES)
+            | bit(v.confidence, ssr_flags::CONFIDENCE);
         Self {
             max_steps: s.max_steps,
             refine_steps: if s.refine { s.refine_steps } else { 0 },
             flags,
-            _pad0: 0,
+            stride: s.stride,
             step_size: s.step_size,
             bias: s.bias,
             refine_bias: s.refine_bias,
-            _pad1: 0.0,
+            thickness: s.thickness,
+            max_iterations: s.max_iterations,
+            hiz_start_steps: s.hiz_start_steps,
+            pyramid_levels: 1,
+            jitter: s.jitter,
+            edge_fade: v.edge_fade,
+            distance_fade: v.distance_fade,
+            camera_fade: v.camera_fade,
+            _pad: 0.0,
         }
     }
 }
@@ -210,18 +267,45 @@ mod tests {
     fn uniform_sizes_match_wgsl_layouts() {
         assert_eq!(std::mem::size_of::<CameraUniform>(), 5 * 64 + 32);
         assert_eq!(std::mem::size_of::<LightUniform>(), 48);
-        assert_eq!(std::mem::size_of::<WaterUniform>(), MAX_WAVES * 32 + 48);
-        assert_eq!(std::mem::size_of::<SsrUniform>(), 32);
+        assert_eq!(std::mem::size_of::<WaterUniform>(), MAX_WAVES * 32 + 64);
+        assert_eq!(std::mem::size_of::<SsrUniform>(), 64);
         assert_eq!(std::mem::size_of::<BoatUniform>(), 3 * 64 + 32);
     }
 
     #[test]
     fn ssr_settings_reach_the_uniform() {
-        let s = SsrSettings { max_steps: 77, step_size: 0.3, bias: 0.2, refine: false, refine_steps: 5, refine_bias: 0.05, enabled: true };
+        let s = SsrSettings {
+            max_steps: 77,
+            step_size: 0.3,
+            bias: 0.2,
+            refine: false,
+            refine_steps: 5,
+            refine_bias: 0.05,
+            enabled: true,
+            thickness: 0.7,
+            stride: 3,
+            max_iterations: 99,
+            validation: HitValidation::off(),
+            ..SsrSettings::default()
+        };
         let u = SsrUniform::from(&s);
-        assert_eq!((u.max_steps, u.refine_steps, u.flags), (77, 0, SSR_ENABLED));
-        assert_eq!((u.step_size, u.bias, u.refine_bias), (0.3, 0.2, 0.05));
-        let u = SsrUniform::from(&SsrSettings { refine: true, enabled: false, ..s });
-        assert_eq!((u.refine_steps, u.flags), (5, SSR_REFINE));
+        assert_eq!((u.max_steps, u.refine_steps, u.flags, u.stride, u.max_iterations), (77, 0, ssr_flags::ENABLED, 3, 99));
+        assert_eq!((u.step_size, u.bias, u.refine_bias, u.thickness, u.camera_fade), (0.3, 0.2, 0.05, 0.7, 1.0));
+        let u = SsrUniform::from(&SsrSettings { refine: true, enabled: false, validation: HitValidation::default(), ..s });
+        assert_eq!(u.refine_steps, 5);
+        let all = ssr_flags::REFINE
+            | ssr_flags::REJECT_OFFSCREEN
+            | ssr_flags::REJECT_BACKGROUND
+            | ssr_flags::REJECT_BACKFACES
+            | ssr_flags::CONFIDENCE;
+        assert_eq!(u.flags, all);
+    }
+
+    #[test]
+    fn fresnel_reaches_the_water_uniform() {
+        let on = WaterUniform::new(&WaterSettings { fresnel: true, fresnel_f0: 0.04, ..Default::default() }, 0.0);
+        assert_eq!(on.fresnel[..2], [1.0, 0.04]);
+        let off = WaterUniform::new(&WaterSettings { fresnel: false, ..Default::default() }, 0.0);
+        assert_eq!(off.fresnel[0], 0.0);
     }
 }

@@ -12,25 +12,52 @@ fn validate(name: &str, source: &str) {
 #[test]
 fn every_pass_module_validates() {
     for (name, source) in shaders::all_modules() {
-        validate(name, &source);
+        validate(&name, &source);
     }
 }
 
 #[test]
 fn shared_files_validate_on_their_own() {
-    validate("common.wgsl", shaders::COMMON);
-    validate("gerstner.wgsl", shaders::GERSTNER);
+    validate("common.wgsl", &(shaders::constants() + shaders::COMMON));
+    validate("gerstner.wgsl", &(shaders::constants() + shaders::GERSTNER));
 }
 
 #[test]
 fn every_wgsl_file_is_part_of_a_module() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let modules: Vec<String> = shaders::all_modules().into_iter().map(|(_, s)| s).collect();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "wgsl") {
-            let text = std::fs::read_to_string(&path).unwrap();
-            assert!(modules.iter().any(|m| m.contains(&text)), "{} is in no validated module", path.display());
+    let mut dirs = vec![root];
+    let mut files = 0;
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "wgsl") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                assert!(modules.iter().any(|m| m.contains(&text)), "{} is in no validated module", path.display());
+                files += 1;
+            }
         }
+    }
+    assert!(files >= 12, "only {files} WGSL files found");
+}
+
+#[test]
+fn each_trace_module_holds_exactly_its_own_method() {
+    for method in water_ssr::TraceMethod::ALL {
+        let source = shaders::ssr_trace_module(method);
+        assert_eq!(source.matches("fn trace_ray(").count(), 1, "{method}");
+    }
+    assert!(shaders::ssr_trace_module(water_ssr::TraceMethod::HiZ).contains("hiz_finest_test"));
+    assert!(shaders::ssr_trace_module(water_ssr::TraceMethod::Dda).contains("dda_test"));
+}
+
+#[test]
+fn generated_constants_carry_the_rust_values() {
+    let c = shaders::constants();
+    assert!(c.contains(&format!("const MAX_WAVES: u32 = {}u;", water_ssr::MAX_WAVES)), "{c}");
+    for (name, bit) in water_ssr::uniforms::ssr_flags::ALL {
+        assert!(c.contains(&format!("const {name}: u32 = {bit}u;")), "{c}");
     }
 }

@@ -119,19 +119,26 @@ fn water_pass_reflects_any_scene_it_is_given() {
     let frame = Target::new(&ctx.device, "standalone::frame", SIZE, OFFSCREEN_FORMAT);
     let frame_depth = Target::new(&ctx.device, "standalone::frame_depth", SIZE, DEPTH_FORMAT);
 
-    let water = WaterSettings::default().flat();
-    let pass = WaterPass::new(&ctx.device, &ctx.queue, OFFSCREEN_FORMAT, &water);
-    let bindings = pass.bind(
-        &ctx.device,
-        &WaterInputs { scene_color: &scene_color.view, scene_depth: &scene_depth.view, clip_depth: None, environment: &sky },
-    );
+    // The constant reflectivity: the colours checked below are the wall's times 0.8.
+    let water = WaterSettings { fresnel: false, ..WaterSettings::default() }.flat();
+    let mut pass = WaterPass::new(&ctx.device, &ctx.queue, OFFSCREEN_FORMAT, &water);
+    let inputs = WaterInputs {
+        size: SIZE,
+        scene_color: &scene_color.view,
+        scene_depth: &scene_depth.view,
+        scene_normal: None,
+        clip_depth: None,
+        environment: &sky,
+    };
+    let bindings = pass.bind(&ctx.device, &inputs);
     let (sun, sky_settings, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
     pass.prepare(
         &ctx.queue,
+        &bindings,
         &WaterFrame { camera: &camera, size: SIZE, time: 0.0, water: &water, sun: &sun, sky: &sky_settings, ssr: &ssr },
     );
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    pass.record(&mut encoder, &bindings, &WaterTargets { color: &frame.view, depth: &frame_depth.view, debug: None }, None);
+    pass.record(&mut encoder, &bindings, &WaterTargets { color: &frame.view, depth: &frame_depth.view, debug: None }, Default::default());
     ctx.queue.submit([encoder.finish()]);
 
     let image = water_ssr::readback::read_rgba8(&ctx.device, &ctx.queue, &frame.texture).unwrap();

@@ -1,39 +1,56 @@
 //! The GPU reflection methods `compare` can judge. Each is a way of producing the water
 //! pass's reflection layer; add a variant (and its settings mapping) to compare another.
 
-use water_ssr::SsrSettings;
+use water_ssr::{HitValidation, SsrSettings, TraceMethod};
 
 use crate::UsageError;
 
 /// A GPU reflection method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
-    /// The seed's view-space linear march with depth bias and binary-search refinement.
+    /// The seed's view-space linear march with depth bias and binary-search refinement, and
+    /// no hit validation: the seed exactly.
     Linear,
+    /// The same march with every hit-validation step on.
+    LinearValidated,
+    /// Screen-space DDA with hit validation.
+    Dda,
+    /// Hi-Z traversal with hit validation.
+    HiZ,
 }
 
 impl Method {
     /// Every method, in report order.
-    pub const ALL: [Method; 1] = [Method::Linear];
+    pub const ALL: [Method; 4] = [Method::Linear, Method::LinearValidated, Method::Dda, Method::HiZ];
 
     /// Name on the command line and in results.
     pub fn name(self) -> &'static str {
         match self {
             Method::Linear => "linear",
+            Method::LinearValidated => "linear+validation",
+            Method::Dda => "dda",
+            Method::HiZ => "hiz",
         }
     }
 
     /// One line for the report.
     pub fn description(self) -> &'static str {
         match self {
-            Method::Linear => "the seed's view-space linear march, depth bias hit test, binary-search refinement",
+            Method::Linear => "the seed: view-space linear march, depth bias hit test, binary-search refinement, no validation",
+            Method::LinearValidated => "the seed's march with hit validation (off-screen, background, back-face, confidence, fades)",
+            Method::Dda => TraceMethod::Dda.description(),
+            Method::HiZ => TraceMethod::HiZ.description(),
         }
     }
 
-    /// The SSR settings that run this method, starting from the user's (flag-adjusted) ones.
+    /// The SSR settings that run this method, starting from the user's (flag-adjusted) ones:
+    /// the method and, for `linear`, validation off; everything else as the user set it.
     pub fn settings(self, user: &SsrSettings) -> SsrSettings {
         match self {
-            Method::Linear => user.clone(),
+            Method::Linear => SsrSettings { method: TraceMethod::Linear, validation: HitValidation::off(), ..user.clone() },
+            Method::LinearValidated => SsrSettings { method: TraceMethod::Linear, ..user.clone() },
+            Method::Dda => SsrSettings { method: TraceMethod::Dda, ..user.clone() },
+            Method::HiZ => SsrSettings { method: TraceMethod::HiZ, ..user.clone() },
         }
     }
 
@@ -62,7 +79,11 @@ mod tests {
     fn method_lists() {
         assert_eq!(Method::parse_list("all").unwrap(), Method::ALL.to_vec());
         assert_eq!(Method::parse_list("linear").unwrap(), vec![Method::Linear]);
-        let err = Method::parse_list("linear,hiz").unwrap_err().to_string();
-        assert!(err.contains("`hiz`") && err.contains("linear"), "{err}");
+        assert_eq!(Method::parse_list("linear, hiz").unwrap(), vec![Method::Linear, Method::HiZ]);
+        let err = Method::parse_list("linear,ray").unwrap_err().to_string();
+        assert!(err.contains("`ray`") && err.contains("hiz"), "{err}");
+        let user = SsrSettings::default();
+        assert_eq!(Method::Linear.settings(&user), SsrSettings::seed());
+        assert_eq!(Method::HiZ.settings(&user).validation, HitValidation::default());
     }
 }

@@ -33,8 +33,9 @@ pub struct CompareArgs {
     /// crates/water-ssr-reference/suite.toml).
     #[arg(long, value_name = "FILE.toml")]
     pub suite_file: Option<PathBuf>,
-    /// GPU methods to judge: `all`, or names separated by commas (linear).
-    #[arg(long, default_value = "linear", value_name = "all|linear")]
+    /// GPU methods to judge: `all`, or names separated by commas: linear (the seed, no hit
+    /// validation), linear+validation, dda, hiz.
+    #[arg(long, default_value = "all", value_name = "all|linear|linear+validation|dda|hiz")]
     pub method: String,
     /// Image width in pixels.
     #[arg(long, default_value_t = 320)]
@@ -167,8 +168,11 @@ fn judge(ctx: &GpuContext, job: &Job<'_>, user_ssr: &SsrSettings, heat_map_path:
     if let Some(path) = heat_map_path {
         write_png(path, 2 * size.0, 2 * size.1, &heat_map(job.reference, &gpu.color.data, &cmp), force)?;
     }
+    let (fetches_mean, fetches_p99) = fetch_stats(&gpu.aux);
     Ok(Row {
         case: job.case.name.clone(),
+        fetches_mean,
+        fetches_p99,
         method: job.method.name(),
         width: size.0,
         height: size.1,
@@ -178,6 +182,18 @@ fn judge(ctx: &GpuContext, job: &Job<'_>, user_ssr: &SsrSettings, heat_map_path:
         gpu_ms_source: gpu.ms_source,
         heat_map: heat_map_path.and_then(Path::file_name).map(|f| f.to_string_lossy().into_owned()),
     })
+}
+
+/// Mean and 99th percentile of the depth fetches (`aux.b`) over visible water (`aux.r`).
+fn fetch_stats(aux: &Image<f32>) -> (f64, f64) {
+    let mut fetches: Vec<f64> = aux.data.chunks_exact(4).filter(|p| p[0] > 0.5).map(|p| f64::from(p[2])).collect();
+    if fetches.is_empty() {
+        return (0.0, 0.0);
+    }
+    fetches.sort_by(f64::total_cmp);
+    let mean = fetches.iter().sum::<f64>() / fetches.len() as f64;
+    let p99 = fetches[((fetches.len() - 1) as f64 * 0.99).round() as usize];
+    (mean, p99)
 }
 
 /// A GPU frame with its debug outputs and its time.

@@ -26,6 +26,10 @@ pub struct Row {
     /// The figures.
     #[serde(flatten)]
     pub metrics: Metrics,
+    /// Mean depth (or pyramid) fetches per visible water pixel.
+    pub fetches_mean: f64,
+    /// 99th percentile of the fetches per visible water pixel.
+    pub fetches_p99: f64,
     /// Wall time of the reference render, ms.
     pub reference_ms: f64,
     /// GPU time of the frame, ms.
@@ -42,32 +46,47 @@ pub struct Row {
 pub fn progress_line(index: usize, total: usize, row: &Row) -> String {
     let m = &row.metrics;
     format!(
-        "[{index}/{total}] {:<18} {:<7} IoU {:.3}  false {:.3}  missed {:.3}  FLIP {:.3}  PSNR {:>5.1} dB  | reference {:.0} ms, GPU {:.1} ms ({})",
-        row.case, row.method, m.iou, m.false_hit_rate, m.missed_hit_rate, m.flip_mean, m.psnr, row.reference_ms, row.gpu_ms, row.gpu_ms_source
+        "[{index}/{total}] {:<18} {:<17} IoU {:.3}  false {:.3}  missed {:.3} (avoidable {:.3})  FLIP hits {:.3}  fetches {:.1} (p99 {:.0})  | reference {:.0} ms, GPU {:.1} ms ({})",
+        row.case,
+        row.method,
+        m.iou,
+        m.false_hit_rate,
+        m.missed_hit_rate,
+        m.avoidable_miss_rate,
+        m.flip_hits,
+        row.fetches_mean,
+        row.fetches_p99,
+        row.reference_ms,
+        row.gpu_ms,
+        row.gpu_ms_source
     )
 }
 
 /// The results as a Markdown table.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| case | method | hit IoU | false-hit rate | missed-hit rate | FLIP (reflection) | FLIP (hit px) | PSNR (reflection) | FLIP (final) | PSNR (final) | water px | true hits | reference ms | GPU ms |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| case | method | hit IoU | false-hit rate | missed-hit rate | avoidable misses | unavoidable misses | FLIP (reflection) | FLIP (hit px) | PSNR (reflection) | FLIP (final) | PSNR (final) | fetches mean | fetches p99 | water px | true hits | reference ms | GPU ms |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         let m = &r.metrics;
         let _ = writeln!(
             s,
-            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} dB | {:.3} | {:.1} dB | {} | {} | {:.0} | {:.1} |",
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} dB | {:.3} | {:.1} dB | {:.1} | {:.0} | {} | {} | {:.0} | {:.1} |",
             r.case,
             r.method,
             m.iou,
             m.false_hit_rate,
             m.missed_hit_rate,
+            m.avoidable_miss_rate,
+            m.unavoidable_miss_rate,
             m.flip_mean,
             m.flip_hits,
             m.psnr,
             m.flip_final,
             m.psnr_final,
+            r.fetches_mean,
+            r.fetches_p99,
             m.water_pixels,
             m.truth_hits,
             r.reference_ms,

@@ -121,7 +121,7 @@ impl SplitPreset {
     }
 }
 
-fn parse_debug_view(s: &str) -> Result<DebugView, String> {
+pub(crate) fn parse_debug_view(s: &str) -> Result<DebugView, String> {
     DebugView::from_name(s).ok_or_else(|| {
         let names: Vec<&str> = DebugView::ALL.iter().map(|v| v.name()).collect();
         format!("unknown debug view `{s}`; one of: {}", names.join(", "))

@@ -8,7 +8,7 @@
 
 use egui::{Slider, SliderClamping, Ui};
 use water_ssr::passes::debug_view::DebugView;
-use water_ssr::{SkySettings, SsrSettings, SunSettings, WaterSettings, Wave, MAX_WAVES};
+use water_ssr::{HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, WaterSettings, Wave, MAX_WAVES};
 
 use super::camera::CameraMode;
 use super::scene::SceneWants;
@@ -26,6 +26,10 @@ const MAX_STEPS: Range<u32> = 1..=4096;
 const STEP_SIZE: Range<f32> = 0.001..=100.0;
 const BIAS: Range<f32> = 0.001..=100.0;
 const REFINE_STEPS: Range<u32> = 0..=64;
+const THICKNESS: Range<f32> = 0.001..=100.0;
+const ITERATIONS: Range<u32> = 1..=8192;
+const STRIDE: Range<u32> = 1..=64;
+const START_STEPS: Range<u32> = 0..=16;
 const UNIT: Range<f32> = 0.0..=1.0;
 const SPECULAR: Range<f32> = 0.0..=10.0;
 const SHININESS: Range<f32> = 1.0..=10_000.0;
@@ -269,9 +273,47 @@ fn color(ui: &mut Ui, c: &mut [f32; 3], text: &str) {
 
 /// The ranges are [`SsrSettings::validate`]'s; a slider's lower end stands in for "above 0".
 fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
-    let SsrSettings { enabled, max_steps, step_size, bias, refine, refine_steps, refine_bias } = s;
+    let SsrSettings {
+        enabled,
+        method,
+        max_steps,
+        step_size,
+        bias,
+        refine,
+        refine_steps,
+        refine_bias,
+        thickness,
+        stride,
+        jitter,
+        max_iterations,
+        hiz_start_steps,
+        validation,
+    } = s;
     ui.checkbox(enabled, "trace reflections");
     ui.add_enabled_ui(*enabled, |ui| {
+        egui::ComboBox::from_label("method").selected_text(method.name()).show_ui(ui, |ui| {
+            for m in TraceMethod::ALL {
+                ui.selectable_value(method, m, m.name()).on_hover_text(m.description());
+            }
+        });
+        if *method != TraceMethod::Linear {
+            float(ui, thickness, THICKNESS, true, "thickness (m)");
+            int(ui, max_iterations, ITERATIONS, true, "max iterations");
+        }
+        if *method == TraceMethod::Dda {
+            int(ui, stride, STRIDE, false, "stride (px)");
+            float(ui, jitter, UNIT, false, "jitter");
+        }
+        if *method == TraceMethod::HiZ {
+            int(ui, hiz_start_steps, START_STEPS, false, "start steps");
+        }
+        let mut on = *validation != HitValidation::off();
+        if ui.checkbox(&mut on, "hit validation").changed() {
+            *validation = if on { HitValidation::default() } else { HitValidation::off() };
+        }
+        if *method != TraceMethod::Linear {
+            return;
+        }
         int(ui, max_steps, MAX_STEPS, true, "max steps");
         float(ui, step_size, STEP_SIZE, true, "step size (m)");
         float(ui, bias, BIAS, true, "hit bias δ (m)");
@@ -287,8 +329,25 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
 
 /// The ranges are [`WaterSettings::validate`]'s.
 fn water_ui(ui: &mut Ui, w: &mut WaterSettings) {
-    let WaterSettings { waves, color: body, diffuse, specular, specular_color, shininess, reflectivity, grid_resolution, extent } = w;
-    float(ui, reflectivity, UNIT, false, "reflectivity");
+    let WaterSettings {
+        waves,
+        color: body,
+        diffuse,
+        specular,
+        specular_color,
+        shininess,
+        reflectivity,
+        fresnel,
+        fresnel_f0,
+        grid_resolution,
+        extent,
+    } = w;
+    ui.checkbox(fresnel, "Schlick Fresnel");
+    if *fresnel {
+        float(ui, fresnel_f0, UNIT, false, "F0");
+    } else {
+        float(ui, reflectivity, UNIT, false, "reflectivity");
+    }
     color(ui, body, "body colour");
     float(ui, diffuse, UNIT, false, "diffuse k_d");
     float(ui, specular, SPECULAR, false, "specular k_S");
@@ -386,8 +445,15 @@ pub(crate) mod tests {
     }
 
     impl Harness {
+        /// The panel for the linear march (whose widgets the tests click), Fresnel off.
         fn new() -> Self {
-            let state = PanelState::new(&water_ssr::Scene::default(), SsrSettings::default(), 50.0);
+            let mut scene = water_ssr::Scene::default();
+            scene.water.fresnel = false;
+            Self::with(&scene, SsrSettings { method: TraceMethod::Linear, ..SsrSettings::default() })
+        }
+
+        fn with(scene: &water_ssr::Scene, ssr: SsrSettings) -> Self {
+            let state = PanelState::new(scene, ssr, 50.0);
             let mut h = Self { ctx: egui::Context::default(), state, stats: FrameStats::default(), shapes: Vec::new() };
             h.pass(Vec::new());
             h
@@ -460,6 +526,20 @@ pub(crate) mod tests {
         ] {
             assert!(find_text(&h.shapes, text).is_some(), "`{text}` missing");
         }
+    }
+
+    #[test]
+    fn the_default_method_shows_its_own_widgets() {
+        let h = Harness::with(&water_ssr::Scene::default(), SsrSettings::default());
+        for text in ["method", "hiz", "thickness (m)", "max iterations", "start steps", "hit validation", "Schlick Fresnel", "F0"] {
+            assert!(find_text(&h.shapes, text).is_some(), "`{text}` missing");
+        }
+        for text in ["max steps", "stride (px)", "reflectivity"] {
+            assert!(find_text(&h.shapes, text).is_none(), "`{text}` belongs to another method or to Fresnel off");
+        }
+        let mut h = h;
+        h.click("hit validation");
+        assert_eq!(h.state.ssr.validation, water_ssr::HitValidation::off(), "unticking turns every step off");
     }
 
     #[test]

@@ -46,14 +46,14 @@ impl Side {
         let config = RendererConfig { size, output_format: OFFSCREEN_FORMAT, debug_outputs: debug };
         let renderer = Renderer::new(ctx, config, scene, ssr)?;
         let color = Target::new(&ctx.device, label, size, OFFSCREEN_FORMAT);
-        let bindings = pass.bind(&ctx.device, &color.view, renderer.targets());
+        let bindings = pass.bind(&ctx.device, &color.view, &renderer);
         Ok(Self { renderer, color, bindings })
     }
 
     fn resize(&mut self, device: &wgpu::Device, pass: &DebugViewPass, size: (u32, u32), label: &str) -> Result<(), SizeError> {
         self.renderer.resize(size)?;
         self.color = Target::new(device, label, size, OFFSCREEN_FORMAT);
-        self.bindings = pass.bind(device, &self.color.view, self.renderer.targets());
+        self.bindings = pass.bind(device, &self.color.view, &self.renderer);
         Ok(())
     }
 
@@ -157,7 +157,11 @@ impl SceneView {
         for side in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
             side.renderer.render(encoder, &side.color.view, frame);
             let ssr = side.renderer.ssr().clone();
-            self.pass.prepare(queue, &side.bindings, &DebugViewFrame { view, camera: &frame.camera, size: self.size, ssr: &ssr });
+            self.pass.prepare(
+                queue,
+                &side.bindings,
+                &DebugViewFrame { view, camera: &frame.camera, size: self.size, ssr: &ssr, pyramid_level: 2 },
+            );
         }
     }
 
@@ -195,7 +199,7 @@ impl SceneView {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use water_ssr::uniforms::{LightUniform, SsrUniform, WaterUniform, SSR_ENABLED, SSR_REFINE};
+    use water_ssr::uniforms::{ssr_flags, LightUniform, SsrUniform, WaterUniform};
 
     pub(crate) fn context() -> GpuContext {
         GpuContext::new_headless().expect("no GPU adapter: install mesa-vulkan-drivers (lavapipe) and set WGPU_BACKEND=vulkan")
@@ -236,9 +240,13 @@ mod tests {
         panel.split = true;
         view.sync(&ctx, &panel.wants()).unwrap();
         let ssr = SsrUniform::from(view.renderer_a().ssr());
-        assert_eq!((ssr.flags, ssr.refine_steps), (SSR_ENABLED, 0), "binary search was unticked in the panel");
+        assert_eq!(
+            (ssr.flags & (ssr_flags::ENABLED | ssr_flags::REFINE), ssr.refine_steps),
+            (ssr_flags::ENABLED, 0),
+            "binary search was unticked in the panel"
+        );
         let ssr_b = SsrUniform::from(view.renderer_b().unwrap().ssr());
-        assert_eq!(ssr_b.flags & SSR_REFINE, 0, "B starts as A without refinement");
+        assert_eq!(ssr_b.flags & ssr_flags::REFINE, 0, "B starts as A without refinement");
         let water = WaterUniform::new(&view.renderer_a().scene().water, 0.0);
         assert_eq!(water.wave_count as usize, panel.water.waves.len());
         assert_eq!(water.wave_count, 5, "a wave was added in the panel");

@@ -1,11 +1,11 @@
-//! The boat: drawn into the offscreen scene target (seed pass 1), as the water-clip cap, and
-//! over the water into the final image (seed pass 3).
+//! The boat: drawn into the offscreen scene target with its normals, as the water-clip cap,
+//! and over the water into the final image (`docs/method.md`, "Passes").
 
 use wgpu::util::DeviceExt;
 
-use super::{color_attachment, depth_attachment, depth_state, uniform_buffer, uniform_entry};
+use super::{color_attachment, depth_attachment, depth_state, opaque, uniform_buffer, uniform_entry};
 use crate::scene::{Mesh, Vertex};
-use crate::targets::SCENE_COLOR_FORMAT;
+use crate::targets::{NORMAL_FORMAT, SCENE_COLOR_FORMAT};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
 
 struct GpuMesh {
@@ -80,10 +80,10 @@ impl BoatPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = |label: &str, format: Option<wgpu::TextureFormat>| {
-            let (vs, stride_attrs) =
-                if format.is_some() { ("vs_main", &VERTEX_ATTRIBUTES[..]) } else { ("vs_clip", &VERTEX_ATTRIBUTES[..1]) };
-            let targets = [format.map(|f| wgpu::ColorTargetState { format: f, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+        // Colour targets and fragment entry point; none for the depth-only clip cap.
+        let pipeline = |label: &str, targets: &[Option<wgpu::ColorTargetState>], fs: &str| {
+            let color = !targets.is_empty();
+            let (vs, stride_attrs) = if color { ("vs_main", &VERTEX_ATTRIBUTES[..]) } else { ("vs_clip", &VERTEX_ATTRIBUTES[..1]) };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -100,20 +100,20 @@ impl BoatPass {
                 primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
                 depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
                 multisample: wgpu::MultisampleState::default(),
-                fragment: format.map(|_| wgpu::FragmentState {
+                fragment: color.then(|| wgpu::FragmentState {
                     module: &module,
-                    entry_point: Some("fs_main"),
+                    entry_point: Some(fs),
                     compilation_options: Default::default(),
-                    targets: &targets,
+                    targets,
                 }),
                 multiview_mask: None,
                 cache: None,
             })
         };
         Self {
-            scene_pipeline: pipeline("BoatPass::scene_pipeline", Some(SCENE_COLOR_FORMAT)),
-            overlay_pipeline: pipeline("BoatPass::overlay_pipeline", Some(output_format)),
-            clip_pipeline: pipeline("BoatPass::clip_pipeline", None),
+            scene_pipeline: pipeline("BoatPass::scene_pipeline", &[opaque(SCENE_COLOR_FORMAT), opaque(NORMAL_FORMAT)], "fs_scene"),
+            overlay_pipeline: pipeline("BoatPass::overlay_pipeline", &[opaque(output_format)], "fs_main"),
+            clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
             mesh: GpuMesh::new(device, mesh, "BoatPass::mesh"),
             clip: GpuMesh::new(device, clip, "BoatPass::clip"),
             camera,
@@ -130,21 +130,24 @@ impl BoatPass {
         queue.write_buffer(&self.boat, 0, bytemuck::bytes_of(boat));
     }
 
-    /// Seed pass 1: clears `color` (Rgba16Float) to transparent black and `depth` to far,
-    /// then draws the boat.
+    /// The offscreen scene: clears `color` (Rgba16Float) to transparent black, `normal`
+    /// ([`NORMAL_FORMAT`]) to zero and `depth` to far, then draws the boat's colour and its
+    /// camera-facing world normals.
     pub fn record_scene(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         color: &wgpu::TextureView,
+        normal: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let clear = Some(wgpu::Color::TRANSPARENT);
         self.record(
             encoder,
             "BoatPass::scene",
             &self.scene_pipeline,
             self.mesh.as_ref(),
-            color_attachment(color, Some(wgpu::Color::TRANSPARENT)),
+            &[color_attachment(color, clear), color_attachment(normal, clear)],
             depth_attachment(depth, true),
             timestamps,
         );
@@ -157,10 +160,10 @@ impl BoatPass {
         depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        self.record(encoder, "BoatPass::clip", &self.clip_pipeline, self.clip.as_ref(), None, depth_attachment(depth, true), timestamps);
+        self.record(encoder, "BoatPass::clip", &self.clip_pipeline, self.clip.as_ref(), &[], depth_attachment(depth, true), timestamps);
     }
 
-    /// Seed pass 3: draws the boat over the existing `color` (output format), depth-tested
+    /// Draws the boat over the existing `color` (output format), depth-tested
     /// against the water's `depth`.
     pub fn record_overlay(
         &self,
@@ -174,7 +177,7 @@ impl BoatPass {
             "BoatPass::overlay",
             &self.overlay_pipeline,
             self.mesh.as_ref(),
-            color_attachment(color, None),
+            &[color_attachment(color, None)],
             depth_attachment(depth, false),
             timestamps,
         );
@@ -187,14 +190,13 @@ impl BoatPass {
         label: &str,
         pipeline: &wgpu::RenderPipeline,
         mesh: Option<&GpuMesh>,
-        color: Option<wgpu::RenderPassColorAttachment<'_>>,
+        colors: &[Option<wgpu::RenderPassColorAttachment<'_>>],
         depth: Option<wgpu::RenderPassDepthStencilAttachment<'_>>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let colors = [color];
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
-            color_attachments: if colors[0].is_some() { &colors } else { &[] },
+            color_attachments: colors,
             depth_stencil_attachment: depth,
             timestamp_writes: timestamps,
             occlusion_query_set: None,

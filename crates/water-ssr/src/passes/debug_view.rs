@@ -1,8 +1,7 @@
 //! Debug views: the renderer's intermediate data drawn as an image (reflection layer, hit
 //! mask, coverage, fetch heat map, hit distance, depth, normals), for viewers and tests.
 //!
-//! The pass reads a [`Renderer`](crate::Renderer)'s final colour and its
-//! [`SceneTargets`]; views that need the water pass's trace data need a renderer made with
+//! The pass reads a [`Renderer`]'s final colour and its targets; views that need the water pass's trace data need a renderer made with
 //! `debug_outputs` ([`DebugView::needs_debug_outputs`]) and show the dimmed scene otherwise.
 //! It draws one triangle covering the current viewport of a caller's render pass, so a
 //! viewer can place it anywhere and split the screen with scissor rectangles.
@@ -11,8 +10,9 @@ use bytemuck::{Pod, Zeroable};
 
 use super::{linear_sampler, sampler_entry, texture_entry, uniform_buffer, uniform_entry};
 use crate::camera::Camera;
+use crate::renderer::Renderer;
 use crate::settings::SsrSettings;
-use crate::targets::{SceneTargets, DEBUG_FORMAT};
+use crate::targets::DEBUG_FORMAT;
 
 /// What the debug pass shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -32,14 +32,18 @@ pub enum DebugView {
     HitDistance,
     /// Distance from the eye on a log scale, 1 m white to the far plane black; sky black.
     Depth,
-    /// World-space normals from the final depth (`n * 0.5 + 0.5`; up is green); sky black.
-    /// Geometric: the water's per-pixel wave normals are not stored by the water pass.
+    /// World-space normals of what the image shows (`n * 0.5 + 0.5`; up is green): the
+    /// water's analytic wave normal and the scene's camera-facing normal, from their
+    /// targets; sky black.
     Normals,
+    /// One level of the scene depth's min pyramid (the Hi-Z input), log scale like
+    /// [`DebugView::Depth`]; [`DebugViewFrame::pyramid_level`] picks the level.
+    Pyramid,
 }
 
 impl DebugView {
     /// Every view, in menu order.
-    pub const ALL: [DebugView; 8] = [
+    pub const ALL: [DebugView; 9] = [
         DebugView::Final,
         DebugView::Reflection,
         DebugView::HitMask,
@@ -48,6 +52,7 @@ impl DebugView {
         DebugView::HitDistance,
         DebugView::Depth,
         DebugView::Normals,
+        DebugView::Pyramid,
     ];
 
     /// Short name for menus and command lines, e.g. `hit-mask`.
@@ -61,6 +66,7 @@ impl DebugView {
             DebugView::HitDistance => "hit-distance",
             DebugView::Depth => "depth",
             DebugView::Normals => "normals",
+            DebugView::Pyramid => "pyramid",
         }
     }
 
@@ -74,7 +80,8 @@ impl DebugView {
             DebugView::FetchHeat => "depth fetches per pixel, blue none to red the maximum steps",
             DebugView::HitDistance => "distance to the hit along the ray, blue near to red at the march's reach",
             DebugView::Depth => "distance from the eye, log scale, white at 1 m to black at the far plane",
-            DebugView::Normals => "world-space normals from the depth buffer (up = green)",
+            DebugView::Normals => "world-space normals of the water and the scene, from their targets (up = green)",
+            DebugView::Pyramid => "depth pyramid level (min depth per cell), log scale like the depth view",
         }
     }
 
@@ -85,11 +92,16 @@ impl DebugView {
 
     /// Whether the view reads the water pass's reflection layer and trace data.
     pub fn needs_debug_outputs(self) -> bool {
-        !matches!(self, DebugView::Final | DebugView::Depth | DebugView::Normals)
+        !matches!(self, DebugView::Final | DebugView::Depth | DebugView::Normals | DebugView::Pyramid)
     }
 
     fn code(self) -> u32 {
         Self::ALL.iter().position(|v| *v == self).unwrap_or(0) as u32
+    }
+
+    /// `const VIEW_<NAME>: u32` for every view, the codes `debug_view.wgsl` switches on.
+    pub fn wgsl_constants() -> String {
+        Self::ALL.iter().map(|v| format!("const VIEW_{}: u32 = {}u;\n", v.name().replace('-', "_").to_uppercase(), v.code())).collect()
     }
 }
 
@@ -111,8 +123,10 @@ pub struct DebugViewUniform {
     pub near: f32,
     /// Far plane, metres.
     pub far: f32,
+    /// Pyramid level shown by [`DebugView::Pyramid`], clamped to the pyramid's levels.
+    pub pyramid_level: u32,
     /// Padding to 16 bytes.
-    pub _pad: [f32; 3],
+    pub _pad: [f32; 2],
 }
 
 impl DebugViewUniform {
@@ -129,7 +143,8 @@ impl DebugViewUniform {
             max_distance: ssr.max_steps as f32 * ssr.step_size,
             near: frame.camera.near,
             far: frame.camera.far,
-            _pad: [0.0; 3],
+            pyramid_level: frame.pyramid_level,
+            _pad: [0.0; 2],
         }
     }
 }
@@ -143,8 +158,12 @@ pub struct DebugViewFrame<'a> {
     pub camera: &'a Camera,
     /// The renderer's size in pixels (for the projection's aspect ratio).
     pub size: (u32, u32),
-    /// The SSR settings the renderer traced with (scales the heat maps).
+    /// The SSR settings the renderer traced with. The heat maps are scaled by the linear
+    /// march's budget (`max_steps` + refinement, and its reach in metres) whatever the method,
+    /// so that methods compare on one scale.
     pub ssr: &'a SsrSettings,
+    /// Level shown by [`DebugView::Pyramid`] (0 = full size).
+    pub pyramid_level: u32,
 }
 
 /// One renderer's inputs and parameters; make it again when the renderer's targets change.
@@ -165,6 +184,7 @@ impl DebugViewPass {
     /// The pipeline for render passes whose colour attachment has `output_format`.
     pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
         let float = wgpu::TextureSampleType::Float { filterable: true };
+        let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let d2 = wgpu::TextureViewDimension::D2;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("DebugViewPass::bind_group_layout"),
@@ -175,16 +195,33 @@ impl DebugViewPass {
                 texture_entry(3, float, d2),
                 texture_entry(4, wgpu::TextureSampleType::Depth, d2),
                 sampler_entry(5),
+                texture_entry(6, wgpu::TextureSampleType::Depth, d2),
+                texture_entry(7, unfilterable, d2),
+                texture_entry(8, unfilterable, d2),
+                texture_entry(9, unfilterable, d2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 10,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                uniform_entry(11, wgpu::ShaderStages::FRAGMENT),
             ],
         });
         let pipeline = pipeline(device, &layout, output_format);
-        let blank = blank_texture(device);
+        // Zero: "no water here" where the debug targets are absent.
+        let blank = super::texel_view(device, "DebugViewPass::blank", DEBUG_FORMAT, wgpu::TextureUsages::empty());
         Self { layout, pipeline, sampler: linear_sampler(device, "DebugViewPass::sampler"), blank }
     }
 
     /// Binds `final_color` (the view the renderer drew into, any filterable float format)
-    /// and the renderer's `targets`.
-    pub fn bind(&self, device: &wgpu::Device, final_color: &wgpu::TextureView, targets: &SceneTargets) -> DebugViewBindings {
+    /// and `renderer`'s targets.
+    pub fn bind(&self, device: &wgpu::Device, final_color: &wgpu::TextureView, renderer: &Renderer) -> DebugViewBindings {
+        let (targets, water) = (renderer.targets(), renderer.water_targets());
         let uniform = uniform_buffer::<DebugViewUniform>(device, "DebugViewPass::params");
         let (reflection, aux) = match &targets.debug {
             Some(d) => (&d.reflection.view, &d.aux.view),
@@ -201,6 +238,12 @@ impl DebugViewPass {
                 wgpu::BindGroupEntry { binding: 3, resource: view(aux) },
                 wgpu::BindGroupEntry { binding: 4, resource: view(&targets.output_depth.view) },
                 wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry { binding: 6, resource: view(&targets.scene_depth.view) },
+                wgpu::BindGroupEntry { binding: 7, resource: view(&targets.scene_normal.view) },
+                wgpu::BindGroupEntry { binding: 8, resource: view(&water.surface_position.view) },
+                wgpu::BindGroupEntry { binding: 9, resource: view(&water.surface_normal.view) },
+                wgpu::BindGroupEntry { binding: 10, resource: water.ssr.pyramid.buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 11, resource: water.ssr.pyramid.layout_buffer.as_entire_binding() },
             ],
         });
         DebugViewBindings { uniform, group }
@@ -261,22 +304,6 @@ fn pipeline(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, format: wgpu:
     })
 }
 
-/// A 1x1 zero texel standing in for absent debug targets: "no water here".
-fn blank_texture(device: &wgpu::Device) -> wgpu::TextureView {
-    // wgpu zero-initialises textures before their first use.
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("DebugViewPass::blank"),
-        size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: DEBUG_FORMAT,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
-    texture.create_view(&wgpu::TextureViewDescriptor::default())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,12 +339,12 @@ mod tests {
         let (reflection, aux) = crate::offscreen::read_debug(ctx, &renderer).unwrap().unwrap();
         let draw_all = |format| {
             let pass = DebugViewPass::new(&ctx.device, format);
-            let bindings = pass.bind(&ctx.device, &output.view, renderer.targets());
+            let bindings = pass.bind(&ctx.device, &output.view, &renderer);
             DebugView::ALL
                 .iter()
                 .map(|&view| {
                     let target = Target::new(&ctx.device, "DebugViewTest::view", SIZE, format);
-                    pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &camera, size: SIZE, ssr: &ssr });
+                    pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &camera, size: SIZE, ssr: &ssr, pyramid_level: 2 });
                     let mut encoder = ctx.device.create_command_encoder(&Default::default());
                     pass.record(&mut encoder, &bindings, &target.view);
                     ctx.queue.submit([encoder.finish()]);
@@ -352,10 +379,22 @@ mod tests {
         assert_eq!(DebugView::from_name("nope"), None);
         assert_eq!(std::mem::size_of::<DebugViewUniform>(), 2 * 64 + 32);
         let ssr = SsrSettings { max_steps: 50, step_size: 0.2, refine_steps: 6, ..Default::default() };
-        let u = DebugViewUniform::new(&DebugViewFrame { view: DebugView::FetchHeat, camera: &Camera::default(), size: SIZE, ssr: &ssr });
+        let u = DebugViewUniform::new(&DebugViewFrame {
+            view: DebugView::FetchHeat,
+            camera: &Camera::default(),
+            size: SIZE,
+            ssr: &ssr,
+            pyramid_level: 0,
+        });
         assert_eq!((u.mode, u.max_fetches, u.max_distance), (4, 56.0, 10.0));
         let no_refine = SsrSettings { refine: false, ..ssr };
-        let u = DebugViewUniform::new(&DebugViewFrame { view: DebugView::Final, camera: &Camera::default(), size: SIZE, ssr: &no_refine });
+        let u = DebugViewUniform::new(&DebugViewFrame {
+            view: DebugView::Final,
+            camera: &Camera::default(),
+            size: SIZE,
+            ssr: &no_refine,
+            pyramid_level: 0,
+        });
         assert_eq!((u.mode, u.max_fetches), (0, 50.0));
     }
 

@@ -4,11 +4,13 @@
 pub mod boat;
 pub mod debug_view;
 pub mod sky;
+pub mod ssr;
 pub mod water;
 
 pub use boat::BoatPass;
 pub use sky::SkyPass;
-pub use water::{WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets};
+pub use ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+pub use water::{WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
 
 pub(crate) fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
@@ -33,12 +35,86 @@ pub(crate) fn texture_entry(
     sample_type: wgpu::TextureSampleType,
     dim: wgpu::TextureViewDimension,
 ) -> wgpu::BindGroupLayoutEntry {
+    texture_entry_for(wgpu::ShaderStages::FRAGMENT, binding, sample_type, dim)
+}
+
+pub(crate) fn texture_entry_for(
+    visibility: wgpu::ShaderStages,
+    binding: u32,
+    sample_type: wgpu::TextureSampleType,
+    dim: wgpu::TextureViewDimension,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
+        visibility,
         ty: wgpu::BindingType::Texture { sample_type, view_dimension: dim, multisampled: false },
         count: None,
     }
+}
+
+/// A write-only 2D storage texture for compute.
+pub(crate) fn storage_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::StorageTexture {
+            access: wgpu::StorageTextureAccess::WriteOnly,
+            format,
+            view_dimension: wgpu::TextureViewDimension::D2,
+        },
+        count: None,
+    }
+}
+
+/// A compute pipeline whose only bind group is `layout`.
+pub(crate) fn compute_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+) -> wgpu::ComputePipeline {
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    });
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(label),
+        layout: Some(&pipeline_layout),
+        module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    })
+}
+
+/// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
+/// `targets`, without depth.
+pub(crate) fn fullscreen_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    fragment: &str,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: Default::default(), targets }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// An opaque colour target of `format`.
+pub(crate) fn opaque(format: wgpu::TextureFormat) -> Option<wgpu::ColorTargetState> {
+    Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
 }
 
 pub(crate) fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -86,4 +162,20 @@ pub(crate) fn depth_attachment(view: &wgpu::TextureView, clear: bool) -> Option<
         depth_ops: Some(wgpu::Operations { load, store: wgpu::StoreOp::Store }),
         stencil_ops: None,
     })
+}
+
+/// A 1x1 sampled texture of `format` (plus `usage`), zero until something writes it (wgpu
+/// zero-initialises textures before their first use): a stand-in for an absent input.
+pub(crate) fn texel_view(device: &wgpu::Device, label: &str, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> wgpu::TextureView {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: usage | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    texture.create_view(&wgpu::TextureViewDescriptor::default())
 }

@@ -95,7 +95,7 @@ impl std::fmt::Debug for MirrorScore {
     }
 }
 
-fn srgb8(linear: f32) -> u8 {
+pub fn srgb8(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
     let s = if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
     (s * 255.0).round() as u8

@@ -1,0 +1,139 @@
+// ssr/dda.wgsl: perspective-correct screen-space DDA (McGuire & Mara, "Efficient GPU
+// Screen-Space Ray Tracing", JCGT 2014; docs/method.md, "Screen-space DDA").
+//
+// The view-space ray is clipped to the near plane, projected, and its far end clipped to the
+// screen. Along the projected segment the homogeneous point Q = p / w and k = 1 / w are
+// affine in screen space, so they are interpolated linearly and divided per sample: every
+// sample is exact, not a view-space step projected. The major axis advances `stride` pixels a
+// step (from a per-pixel `jitter` offset). Each sample covers the ray's depth interval over
+// its step and hits when that interval overlaps the stored surface's [d, d + thickness].
+// With stride > 1 the hit is refined pixel by pixel over the last step.
+
+// The ray in screen space, per pixel along the major axis.
+struct DdaRay {
+    // Start in pixels (permuted so that x is the major axis), and its step per pixel.
+    p0: vec2<f32>,
+    dp: vec2<f32>,
+    // Homogeneous view point Q and k = 1 / w at the start, and their steps per pixel.
+    q0: vec3<f32>,
+    dq: vec3<f32>,
+    k0: f32,
+    dk: f32,
+    permuted: bool,
+};
+
+fn dda_view_point(ray: DdaRay, t: f32) -> vec3<f32> {
+    return (ray.q0 + ray.dq * t) / (ray.k0 + ray.dk * t);
+}
+
+fn dda_pixel(ray: DdaRay, t: f32) -> vec2<f32> {
+    let p = ray.p0 + ray.dp * t;
+    return select(p, p.yx, ray.permuted);
+}
+
+// Whether the ray over [t - half, t + half] meets the surface stored at the pixel at t; the
+// gap is how far its nearest point lies behind that surface (0 when the interval spans it).
+fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
+    let pixel = dda_pixel(ray, t);
+    let uv = pixel / screen_size();
+    let a = -dda_view_point(ray, max(t - half, 0.0)).z;
+    let b = -dda_view_point(ray, t + half).z;
+    let ray_near = min(a, b);
+    let ray_far = max(a, b);
+    (*hit).fetches += 1u;
+    let d = textureLoad(scene_depth, texel_at(uv), 0);
+    let surface = eye_depth(uv, d);
+    if ray_far >= surface && ray_near <= surface + ssr.thickness {
+        (*hit).found = true;
+        (*hit).uv = uv;
+        (*hit).gap = max(ray_near - surface, 0.0);
+        (*hit).distance = dda_crossing(ray, surface, max(t - half, 0.0), t + half);
+        return true;
+    }
+    return false;
+}
+
+// Where in [lo, hi] the ray's depth equals `surface` (eye depth): -Q.z / k is a ratio of
+// affine functions of t, so the crossing solves a linear equation. Near the vanishing point
+// one step spans metres of depth, and its middle would misplace the hit.
+fn dda_crossing(ray: DdaRay, surface: f32, lo: f32, hi: f32) -> f32 {
+    let den = ray.dq.z + surface * ray.dk;
+    if abs(den) < 1e-12 {
+        return 0.5 * (lo + hi);
+    }
+    return clamp(-(ray.q0.z + surface * ray.k0) / den, lo, hi);
+}
+
+fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
+    var hit: Hit;
+    let size = screen_size();
+    let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);
+    let h0 = camera.proj * vec4<f32>(origin, 1.0);
+    let h1 = camera.proj * vec4<f32>(end, 1.0);
+    var k1 = 1.0 / h1.w;
+    var q1 = end * k1;
+    let k0 = 1.0 / h0.w;
+    let q0 = origin * k0;
+    let uv0 = uv_from_ndc(h0.xy * k0);
+    var uv1 = uv_from_ndc(h1.xy * k1);
+    // Clip the far end to the screen: Q and k are affine in screen space, so they follow.
+    let f = screen_exit_fraction(uv0, uv1);
+    uv1 = mix(uv0, uv1, f);
+    k1 = mix(k0, k1, f);
+    q1 = mix(q0, q1, f);
+    var p0 = uv0 * size;
+    var p1 = uv1 * size;
+    var delta = p1 - p0;
+    if dot(delta, delta) < 1e-4 {
+        return hit;
+    }
+    var ray: DdaRay;
+    ray.permuted = abs(delta.x) < abs(delta.y);
+    if ray.permuted {
+        delta = delta.yx;
+        p0 = p0.yx;
+    }
+    let step_dir = sign(delta.x);
+    let inv_dx = step_dir / delta.x;
+    ray.p0 = p0;
+    ray.dp = vec2<f32>(step_dir, delta.y * inv_dx);
+    ray.q0 = q0;
+    ray.dq = (q1 - q0) * inv_dx;
+    ray.k0 = k0;
+    ray.dk = (k1 - k0) * inv_dx;
+    let length_px = abs(delta.x);
+    let stride = f32(ssr.stride);
+    let start = 1.0 + pixel_noise(texel) * ssr.jitter * stride;
+
+    var t = start;
+    var iterations = 0u;
+    while t <= length_px && iterations < ssr.max_iterations {
+        iterations += 1u;
+        if dda_test(ray, t, 0.5 * stride, &hit) {
+            break;
+        }
+        t += stride;
+    }
+    if !hit.found {
+        return hit;
+    }
+    // Refine: the first single pixel over the last stride that hits.
+    if ssr.stride > 1u {
+        var fine = max(t - stride + 1.0, start);
+        var refined: Hit;
+        refined.fetches = hit.fetches;
+        while fine < t {
+            if dda_test(ray, fine, 0.5, &refined) {
+                break;
+            }
+            fine += 1.0;
+        }
+        hit.fetches = refined.fetches;
+        if refined.found {
+            hit = refined;
+        }
+    }
+    // `distance` holds the crossing's t until here.
+    hit.distance = length(dda_view_point(ray, hit.distance) - origin);
+    return hit;
+}

@@ -1,0 +1,55 @@
+// ssr/pyramid.wgsl: the min-depth pyramid (Hi-Z) of the scene depth, for any size
+// (docs/method.md, "The depth pyramid").
+//
+// Level 0 is a copy of the depth target; each next level is half the size, rounded down.
+// A texel of level k covers the UV rectangle [x, x + 1) / size_k, and the trace looks cells
+// up by UV, so each texel takes the min over every texel of the level below whose rectangle
+// overlaps its own: 2x2 for even sizes, up to 3x3 along odd edges, where the halved size no
+// longer divides evenly. So a texel is never behind any depth under its rectangle, which is
+// what lets the trace skip a whole cell that the ray is in front of. One dispatch a level.
+// Needs ssr/pyramid_layout.wgsl.
+
+@group(0) @binding(0) var depth_in: texture_depth_2d;
+@group(0) @binding(1) var<storage, read_write> pyramid: array<f32>;
+@group(0) @binding(2) var<uniform> pyramid_layout: PyramidLayout;
+// The level this dispatch writes.
+@group(0) @binding(3) var<uniform> target_level: vec4<u32>;
+
+fn texel_index(level: vec4<u32>, x: u32, y: u32) -> u32 {
+    return level.x + y * level.y + x;
+}
+
+@compute @workgroup_size(8, 8)
+fn copy_level0(@builtin(global_invocation_id) id: vec3<u32>) {
+    let level = pyramid_layout.levels[0];
+    if id.x >= level.y || id.y >= level.z {
+        return;
+    }
+    pyramid[texel_index(level, id.x, id.y)] = textureLoad(depth_in, id.xy, 0);
+}
+
+// The texels [first, last] of a finer axis of `n` texels that overlap texel `x` of a
+// coarser axis of `m` texels.
+fn footprint(x: u32, n: u32, m: u32) -> vec2<u32> {
+    let first = (x * n) / m;
+    let last = ((x + 1u) * n + m - 1u) / m - 1u;
+    return vec2<u32>(first, min(last, n - 1u));
+}
+
+@compute @workgroup_size(8, 8)
+fn reduce(@builtin(global_invocation_id) id: vec3<u32>) {
+    let coarser = pyramid_layout.levels[target_level.x];
+    let finer = pyramid_layout.levels[target_level.x - 1u];
+    if id.x >= coarser.y || id.y >= coarser.z {
+        return;
+    }
+    let fx = footprint(id.x, finer.y, coarser.y);
+    let fy = footprint(id.y, finer.z, coarser.z);
+    var nearest = 1.0;
+    for (var y = fy.x; y <= fy.y; y++) {
+        for (var x = fx.x; x <= fx.y; x++) {
+            nearest = min(nearest, pyramid[texel_index(finer, x, y)]);
+        }
+    }
+    pyramid[texel_index(coarser, id.x, id.y)] = nearest;
+}

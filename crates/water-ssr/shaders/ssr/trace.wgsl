@@ -1,0 +1,75 @@
+// ssr/trace.wgsl: the trace pass's entry point (docs/method.md, "Hit validation").
+//
+// One invocation per pixel. On visible water it builds the reflected ray from the water's
+// stored position and normal, runs the method's `trace_ray`, and validates the hit: off
+// screen, background and back-face hits are refused; the rest are weighed by the thickness
+// confidence `(1 - smoothstep(0, thickness, gap))^2` and by the screen-edge, distance and
+// toward-camera fades. Each test follows its flag, so the seed's behaviour is one setting
+// away. Needs common.wgsl, ssr/common.wgsl and one method file.
+
+// cos of the angle past grazing at which a surface counts as seen from behind: the stored
+// normals are interpolated vertex normals, which lean across hard edges such as the chine.
+const BACKFACE_TOLERANCE: f32 = 0.3;
+
+fn confidence(hit: Hit, dir_view: vec3<f32>, ray_world: vec3<f32>) -> f32 {
+    let uv = hit.uv;
+    if has_flag(SSR_REJECT_OFFSCREEN) && !inside_unit_square(uv) {
+        return 0.0;
+    }
+    let texel = texel_at(uv);
+    if has_flag(SSR_REJECT_BACKGROUND) && textureLoad(scene_depth, texel, 0) >= 1.0 {
+        return 0.0;
+    }
+    if has_flag(SSR_REJECT_BACKFACES) && dot(textureLoad(scene_normal, texel, 0).xyz, ray_world) > BACKFACE_TOLERANCE {
+        return 0.0;
+    }
+    var c = 1.0;
+    if has_flag(SSR_CONFIDENCE) {
+        let g = 1.0 - smoothstep(0.0, ssr.thickness, hit.gap);
+        c *= g * g;
+    }
+    if ssr.edge_fade > 0.0 {
+        let edge = min(min(uv.x, 1.0 - uv.x), min(uv.y, 1.0 - uv.y));
+        c *= smoothstep(0.0, ssr.edge_fade, edge);
+    }
+    if ssr.distance_fade > 0.0 {
+        c *= 1.0 - smoothstep(0.8 * ssr.distance_fade, ssr.distance_fade, hit.distance);
+    }
+    if ssr.camera_fade < 1.0 {
+        c *= 1.0 - smoothstep(ssr.camera_fade, 1.0, dir_view.z);
+    }
+    return c;
+}
+
+@compute @workgroup_size(8, 8)
+fn trace_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(screen_size());
+    if any(id.xy >= size) {
+        return;
+    }
+    let texel = vec2<i32>(id.xy);
+    let surface = textureLoad(surface_position, texel, 0);
+    var result = vec4<f32>(0.0);
+    var fetches = 0u;
+    if surface.w > 0.5 && has_flag(SSR_ENABLED) {
+        let world = surface.xyz;
+        let clip = camera.view_proj * vec4<f32>(world, 1.0);
+        // Water hidden behind the scene is covered by it later: nothing to trace.
+        if clip.z / clip.w <= textureLoad(scene_depth, texel, 0) {
+            let n = textureLoad(surface_normal, texel, 0).xyz;
+            let r = reflect(normalize(world - camera.eye.xyz), n);
+            let origin = (camera.view * vec4<f32>(world, 1.0)).xyz;
+            let dir = normalize((camera.view * vec4<f32>(r, 0.0)).xyz);
+            let hit = trace_ray(origin, dir, texel);
+            fetches = hit.fetches;
+            if hit.found {
+                let c = confidence(hit, dir, r);
+                if c > 0.0 {
+                    result = vec4<f32>(hit.uv, c, hit.distance);
+                }
+            }
+        }
+    }
+    textureStore(hit_out, texel, result);
+    textureStore(fetch_out, texel, vec4<f32>(f32(fetches), 0.0, 0.0, 0.0));
+}

@@ -1,0 +1,44 @@
+// water_surface.wgsl: the water's geometry (docs/method.md, "The water surface pass").
+//
+// The grid is displaced by the Gerstner sum in the vertex shader; the fragment shader writes
+// what the trace and the shading need: the world position and the exact analytic normal,
+// evaluated per pixel from the undisplaced grid position. Water behind the clip depth lies
+// inside a hull and is not drawn. Needs common.wgsl and gerstner.wgsl.
+
+@group(0) @binding(0) var<uniform> camera: Camera;
+@group(0) @binding(1) var<uniform> water: Water;
+@group(0) @binding(2) var clip_depth: texture_depth_2d;
+
+struct VertexOutput {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    // Undisplaced grid position: the normal is evaluated per pixel from it.
+    @location(1) rest: vec2<f32>,
+};
+
+@vertex
+fn vs_main(@location(0) rest: vec2<f32>) -> VertexOutput {
+    let world = gerstner_position(water, rest);
+    var out: VertexOutput;
+    out.clip = camera.view_proj * vec4<f32>(world, 1.0);
+    out.world = world;
+    out.rest = rest;
+    return out;
+}
+
+struct SurfaceOutput {
+    // xyz: world position; w: 1 (water).
+    @location(0) position: vec4<f32>,
+    // xyz: world-space unit normal.
+    @location(1) normal: vec4<f32>,
+};
+
+@fragment
+fn fs_main(in: VertexOutput) -> SurfaceOutput {
+    // Clamped so that a 1x1 far-depth texture means "no clipping".
+    let last = vec2<i32>(textureDimensions(clip_depth)) - 1;
+    if in.clip.z > textureLoad(clip_depth, min(vec2<i32>(in.clip.xy), last), 0) {
+        discard;
+    }
+    return SurfaceOutput(vec4<f32>(in.world, 1.0), vec4<f32>(gerstner_normal(water, in.rest), 0.0));
+}

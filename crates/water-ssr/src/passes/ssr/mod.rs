@@ -1,0 +1,219 @@
+//! Screen-space reflections as a pass of their own (`docs/method.md`, "The trace pass"):
+//! the scene depth's min pyramid, then one reflected ray per water pixel, traced by the
+//! chosen [`TraceMethod`] and validated, into a reflection texture that shading reads.
+
+pub mod pyramid;
+
+use pyramid::{DepthPyramid, DepthPyramidPass};
+
+use crate::camera::Camera;
+use crate::passes::{storage_entry, texel_view, texture_entry_for, uniform_buffer, uniform_entry};
+use crate::settings::{SsrSettings, TraceMethod};
+use crate::targets::Target;
+use crate::uniforms::{CameraUniform, SsrUniform};
+
+/// Format of [`SsrTargets::hit`]: hit UV (xy), confidence (z, 0 = miss), hit distance in
+/// metres (w). 32-bit so that the UV addresses a texel exactly at any screen size.
+pub const HIT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Format of [`SsrTargets::fetches`]: depth or pyramid texels read per pixel.
+pub const FETCH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+
+/// What the trace reads; all views have the output's size.
+pub struct SsrInputs<'a> {
+    /// The scene's depth (`Depth32Float`, standard depth), without the water.
+    pub scene_depth: &'a wgpu::TextureView,
+    /// The scene's world-space normals facing the camera (any float format, xyz); `None`
+    /// turns the back-face test off.
+    pub scene_normal: Option<&'a wgpu::TextureView>,
+    /// The water's world position (xyz) with w = 1 where there is water; `Rgba32Float`.
+    pub surface_position: &'a wgpu::TextureView,
+    /// The water's world-space normal (xyz); any float format.
+    pub surface_normal: &'a wgpu::TextureView,
+}
+
+/// The trace's size-dependent resources: its outputs, the pyramid, and the bind group over
+/// one set of [`SsrInputs`].
+pub struct SsrTargets {
+    /// Per pixel: hit UV, confidence, hit distance ([`HIT_FORMAT`]).
+    pub hit: Target,
+    /// Per pixel: fetches made ([`FETCH_FORMAT`]).
+    pub fetches: Target,
+    /// The scene depth's min pyramid.
+    pub pyramid: DepthPyramid,
+    size: (u32, u32),
+    uniform_group: wgpu::BindGroup,
+    group: wgpu::BindGroup,
+}
+
+/// Timestamp writes of the trace's two compute passes.
+#[derive(Default)]
+pub struct SsrTimestamps<'a> {
+    /// The pyramid build.
+    pub pyramid: Option<wgpu::ComputePassTimestampWrites<'a>>,
+    /// The trace.
+    pub trace: Option<wgpu::ComputePassTimestampWrites<'a>>,
+}
+
+/// One compute pipeline per tracing method, named.
+struct TracePipelines {
+    linear: wgpu::ComputePipeline,
+    dda: wgpu::ComputePipeline,
+    hiz: wgpu::ComputePipeline,
+}
+
+impl TracePipelines {
+    fn get(&self, method: TraceMethod) -> &wgpu::ComputePipeline {
+        match method {
+            TraceMethod::Linear => &self.linear,
+            TraceMethod::Dda => &self.dda,
+            TraceMethod::HiZ => &self.hiz,
+        }
+    }
+}
+
+/// The depth pyramid and the trace.
+pub struct SsrPass {
+    camera: wgpu::Buffer,
+    settings: wgpu::Buffer,
+    uniform_layout: wgpu::BindGroupLayout,
+    input_layout: wgpu::BindGroupLayout,
+    pipelines: TracePipelines,
+    pyramid: DepthPyramidPass,
+    no_normal: wgpu::TextureView,
+    method: TraceMethod,
+    enabled: bool,
+}
+
+const WORKGROUP: u32 = 8;
+
+impl SsrPass {
+    /// Builds the pyramid and trace pipelines.
+    pub fn new(device: &wgpu::Device) -> Self {
+        let compute = wgpu::ShaderStages::COMPUTE;
+        let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("SsrPass::uniform_layout"),
+            entries: &[uniform_entry(0, compute), uniform_entry(1, compute), uniform_entry(2, compute)],
+        });
+        let camera = uniform_buffer::<CameraUniform>(device, "SsrPass::camera");
+        let settings = uniform_buffer::<SsrUniform>(device, "SsrPass::settings");
+        let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
+        let d2 = wgpu::TextureViewDimension::D2;
+        let input_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("SsrPass::input_layout"),
+            entries: &[
+                texture_entry_for(compute, 0, wgpu::TextureSampleType::Depth, d2),
+                texture_entry_for(compute, 1, unfilterable, d2),
+                pyramid::storage_buffer_entry(2, true),
+                texture_entry_for(compute, 3, unfilterable, d2),
+                texture_entry_for(compute, 4, unfilterable, d2),
+                storage_entry(5, HIT_FORMAT),
+                storage_entry(6, FETCH_FORMAT),
+            ],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("SsrPass::pipeline_layout"),
+            bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = |method: TraceMethod| {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(&format!("SsrPass::shader_{method}")),
+                source: wgpu::ShaderSource::Wgsl(crate::shaders::ssr_trace_module(method).into()),
+            });
+            compute_pipeline_with_layout(device, &format!("SsrPass::pipeline_{method}"), &layout, &module)
+        };
+        let pipelines =
+            TracePipelines { linear: pipeline(TraceMethod::Linear), dda: pipeline(TraceMethod::Dda), hiz: pipeline(TraceMethod::HiZ) };
+        Self {
+            camera,
+            settings,
+            uniform_layout,
+            input_layout,
+            pipelines,
+            pyramid: DepthPyramidPass::new(device),
+            // A zero normal: the back-face test's dot product is then 0 and refuses nothing.
+            no_normal: texel_view(device, "SsrPass::no_normal", wgpu::TextureFormat::Rgba16Float, wgpu::TextureUsages::empty()),
+            method: TraceMethod::default(),
+            enabled: true,
+        }
+    }
+
+    /// The size-dependent resources over `inputs`, all of `size`; build them again when the
+    /// inputs are recreated.
+    pub fn targets(&self, device: &wgpu::Device, inputs: &SsrInputs<'_>, size: (u32, u32)) -> SsrTargets {
+        let usage = wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        let hit = Target::with_mips(device, "SsrTargets::hit", size, HIT_FORMAT, usage, 1);
+        let fetches = Target::with_mips(device, "SsrTargets::fetches", size, FETCH_FORMAT, usage, 1);
+        let pyramid = self.pyramid.pyramid(device, inputs.scene_depth, size).expect("sizes are checked against the device limits");
+        let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("SsrTargets::uniform_group"),
+            layout: &self.uniform_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: self.settings.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: pyramid.layout_buffer.as_entire_binding() },
+            ],
+        });
+        let view = wgpu::BindingResource::TextureView;
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("SsrTargets::group"),
+            layout: &self.input_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.scene_depth) },
+                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.scene_normal.unwrap_or(&self.no_normal)) },
+                wgpu::BindGroupEntry { binding: 2, resource: pyramid.buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: view(inputs.surface_position) },
+                wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
+                wgpu::BindGroupEntry { binding: 5, resource: view(&hit.view) },
+                wgpu::BindGroupEntry { binding: 6, resource: view(&fetches.view) },
+            ],
+        });
+        SsrTargets { hit, fetches, pyramid, size, uniform_group, group }
+    }
+
+    /// Uploads this frame's camera and settings (validated by the caller).
+    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &Camera, targets: &SsrTargets, settings: &SsrSettings) {
+        let (w, h) = targets.size;
+        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&CameraUniform::new(camera, w, h)));
+        let uniform = SsrUniform { pyramid_levels: targets.pyramid.levels(), ..SsrUniform::from(settings) };
+        queue.write_buffer(&self.settings, 0, bytemuck::bytes_of(&uniform));
+        self.method = settings.method;
+        self.enabled = settings.enabled;
+    }
+
+    /// Records the pyramid (built only for Hi-Z, which alone reads it; the other methods
+    /// record an empty pass so that its timestamps still exist) and the trace. With SSR off
+    /// the trace still clears its outputs, so shading sees misses.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>) {
+        if self.enabled && self.method == TraceMethod::HiZ {
+            self.pyramid.record(encoder, &targets.pyramid, timestamps.pyramid);
+        } else if let Some(timestamps) = timestamps.pyramid {
+            drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("SsrPass::no_pyramid"),
+                timestamp_writes: Some(timestamps),
+            }));
+        }
+        let mut pass =
+            encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("SsrPass::trace"), timestamp_writes: timestamps.trace });
+        pass.set_pipeline(self.pipelines.get(self.method));
+        pass.set_bind_group(0, &targets.uniform_group, &[]);
+        pass.set_bind_group(1, &targets.group, &[]);
+        pass.dispatch_workgroups(targets.size.0.div_ceil(WORKGROUP), targets.size.1.div_ceil(WORKGROUP), 1);
+    }
+}
+
+fn compute_pipeline_with_layout(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+) -> wgpu::ComputePipeline {
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        module,
+        entry_point: Some("trace_main"),
+        compilation_options: Default::default(),
+        cache: None,
+    })
+}

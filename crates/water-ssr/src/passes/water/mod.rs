@@ -1,0 +1,183 @@
+//! The water with screen-space reflections, usable on its own (`docs/method.md`, "Passes").
+//!
+//! [`WaterPass`] records four passes: the surface (grid into position, normal and depth),
+//! the depth pyramid and the trace ([`SsrPass`]), and the shading over the caller's colour.
+//! It knows nothing of boats: it reads any scene's colour, depth and (optionally) normal
+//! views, an environment cube for misses, and optionally a clip depth (water behind it is
+//! not drawn, for the insides of hulls).
+
+pub mod shade;
+pub mod surface;
+
+use shade::{ShadeInputs, WaterShadePass};
+use surface::{SurfaceTargets, WaterSurfacePass};
+
+use crate::camera::Camera;
+use crate::passes::ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
+use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
+use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
+
+/// The textures the water pass reads, all of `size` except the environment.
+pub struct WaterInputs<'a> {
+    /// Width and height of the views, in pixels; at least 1 each.
+    pub size: (u32, u32),
+    /// The scene without the water: Rgba16Float or any filterable float format, cleared to
+    /// transparent black.
+    pub scene_color: &'a wgpu::TextureView,
+    /// The scene's depth, `Depth32Float`, standard (not reversed) depth.
+    pub scene_depth: &'a wgpu::TextureView,
+    /// The scene's world-space normals turned toward the camera (any float format, xyz);
+    /// `None` turns the back-face test of hit validation off.
+    pub scene_normal: Option<&'a wgpu::TextureView>,
+    /// Water fragments behind this depth are not drawn (hull openings); `None` clips nothing.
+    pub clip_depth: Option<&'a wgpu::TextureView>,
+    /// Environment cube map in linear radiance, shown where SSR misses.
+    pub environment: &'a wgpu::TextureView,
+}
+
+/// Everything the water pass keeps per set of [`WaterInputs`]: its intermediate targets
+/// (surface position and normal, trace outputs, depth pyramid) and bind groups. Make it
+/// again with [`WaterPass::bind`] when the inputs are recreated or resized.
+pub struct WaterBindings {
+    /// World position of the water, w = 1 on water.
+    pub surface_position: Target,
+    /// World-space analytic normal of the water.
+    pub surface_normal: Target,
+    /// The trace's outputs and the depth pyramid.
+    pub ssr: SsrTargets,
+    surface_group: wgpu::BindGroup,
+    shade_group: wgpu::BindGroup,
+}
+
+/// Where the water pass draws.
+pub struct WaterTargets<'a> {
+    /// Colour to draw over (loaded, not cleared), in the pass's output format.
+    pub color: &'a wgpu::TextureView,
+    /// Depth, `Depth32Float`; cleared and written by the water.
+    pub depth: &'a wgpu::TextureView,
+    /// Optional reflection layer and trace data (both `Rgba16Float`), cleared to zero.
+    pub debug: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
+}
+
+/// Timestamp writes for each of the water's passes; `Default` writes none.
+#[derive(Default)]
+pub struct WaterTimestamps<'a> {
+    /// The surface pass.
+    pub surface: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// The pyramid and the trace.
+    pub ssr: SsrTimestamps<'a>,
+    /// The shading pass.
+    pub shade: Option<wgpu::RenderPassTimestampWrites<'a>>,
+}
+
+/// Everything that changes from frame to frame.
+pub struct WaterFrame<'a> {
+    /// The camera the scene was rendered with.
+    pub camera: &'a Camera,
+    /// Output size in pixels.
+    pub size: (u32, u32),
+    /// Animation time in seconds.
+    pub time: f32,
+    /// Waves and material.
+    pub water: &'a WaterSettings,
+    /// Sun light.
+    pub sun: &'a SunSettings,
+    /// Sky (for the ambient term).
+    pub sky: &'a SkySettings,
+    /// Tracing settings.
+    pub ssr: &'a SsrSettings,
+}
+
+/// Water grid, Gerstner displacement, SSR and shading.
+pub struct WaterPass {
+    surface: WaterSurfacePass,
+    ssr: SsrPass,
+    shade: WaterShadePass,
+    no_clip: wgpu::TextureView,
+}
+
+impl WaterPass {
+    /// Builds the pipelines for `output_format` and the grid for `water`.
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, output_format: wgpu::TextureFormat, water: &WaterSettings) -> Self {
+        Self {
+            surface: WaterSurfacePass::new(device, water),
+            ssr: SsrPass::new(device),
+            shade: WaterShadePass::new(device, output_format),
+            no_clip: far_depth_texel(device, queue),
+        }
+    }
+
+    /// Rebuilds the water grid when `water`'s resolution or extent changed.
+    pub fn set_grid(&mut self, device: &wgpu::Device, water: &WaterSettings) {
+        self.surface.set_grid(device, water);
+    }
+
+    /// Creates the size-dependent targets and binds the scene textures the pass reads.
+    pub fn bind(&self, device: &wgpu::Device, inputs: &WaterInputs<'_>) -> WaterBindings {
+        let size = inputs.size;
+        let surface_position = Target::new(device, "WaterBindings::surface_position", size, POSITION_FORMAT);
+        let surface_normal = Target::new(device, "WaterBindings::surface_normal", size, NORMAL_FORMAT);
+        let ssr_inputs = SsrInputs {
+            scene_depth: inputs.scene_depth,
+            scene_normal: inputs.scene_normal,
+            surface_position: &surface_position.view,
+            surface_normal: &surface_normal.view,
+        };
+        let ssr = self.ssr.targets(device, &ssr_inputs, size);
+        let shade_group = self.shade.bind(
+            device,
+            &ShadeInputs {
+                surface_position: &surface_position.view,
+                surface_normal: &surface_normal.view,
+                ssr_hit: &ssr.hit.view,
+                ssr_fetches: &ssr.fetches.view,
+                scene_color: inputs.scene_color,
+                scene_depth: inputs.scene_depth,
+                environment: inputs.environment,
+            },
+        );
+        let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
+        WaterBindings { surface_position, surface_normal, ssr, surface_group, shade_group }
+    }
+
+    /// Uploads this frame's uniforms. `frame.ssr` must be valid ([`SsrSettings::validate`]).
+    pub fn prepare(&mut self, queue: &wgpu::Queue, bindings: &WaterBindings, frame: &WaterFrame<'_>) {
+        let camera = CameraUniform::new(frame.camera, frame.size.0, frame.size.1);
+        let water = WaterUniform::new(frame.water, frame.time);
+        self.surface.prepare(queue, &camera, &water);
+        self.ssr.prepare(queue, frame.camera, &bindings.ssr, frame.ssr);
+        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water);
+    }
+
+    /// Records the surface, the trace and the shading over `targets.color`.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        bindings: &WaterBindings,
+        targets: &WaterTargets<'_>,
+        timestamps: WaterTimestamps<'_>,
+    ) {
+        let surface =
+            SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
+        self.surface.record(encoder, &bindings.surface_group, &surface, timestamps.surface);
+        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr);
+        self.shade.record(encoder, &bindings.shade_group, targets.color, targets.debug, timestamps.shade);
+    }
+}
+
+/// A 1x1 depth texture at the far plane: "clip nothing".
+fn far_depth_texel(device: &wgpu::Device, queue: &wgpu::Queue) -> wgpu::TextureView {
+    let view = super::texel_view(device, "WaterPass::no_clip", DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("WaterPass::no_clip_clear") });
+    drop(encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("WaterPass::no_clip_clear"),
+        color_attachments: &[],
+        depth_stencil_attachment: super::depth_attachment(&view, true),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    }));
+    queue.submit([encoder.finish()]);
+    view
+}

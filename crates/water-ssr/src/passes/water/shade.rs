@@ -1,0 +1,153 @@
+//! The water's colour: a full-screen pass over the water pixels combining Blinn-Phong, the
+//! traced reflection and the sky (`docs/method.md`, "Shading").
+
+use crate::passes::{
+    color_attachment, fullscreen_pipeline, linear_sampler, opaque, sampler_entry, texture_entry, uniform_buffer, uniform_entry,
+};
+use crate::targets::DEBUG_FORMAT;
+use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
+
+/// The textures shading reads, all of the output's size except the sky cube.
+pub struct ShadeInputs<'a> {
+    /// Water world position, w = 1 on water.
+    pub surface_position: &'a wgpu::TextureView,
+    /// Water world normal.
+    pub surface_normal: &'a wgpu::TextureView,
+    /// The trace's hit texture.
+    pub ssr_hit: &'a wgpu::TextureView,
+    /// The trace's fetch counts.
+    pub ssr_fetches: &'a wgpu::TextureView,
+    /// The scene colour the hits read.
+    pub scene_color: &'a wgpu::TextureView,
+    /// The scene depth (for the visible-water debug mask).
+    pub scene_depth: &'a wgpu::TextureView,
+    /// Environment cube for what SSR cannot see.
+    pub environment: &'a wgpu::TextureView,
+}
+
+/// Shades the water pixels over a colour target.
+pub struct WaterShadePass {
+    camera: wgpu::Buffer,
+    light: wgpu::Buffer,
+    water: wgpu::Buffer,
+    uniform_group: wgpu::BindGroup,
+    input_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    pipeline: wgpu::RenderPipeline,
+    debug_pipeline: wgpu::RenderPipeline,
+}
+
+impl WaterShadePass {
+    /// Pipelines writing `output_format` (and, for debugging, the reflection layer and
+    /// trace data).
+    pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
+        let fragment = wgpu::ShaderStages::FRAGMENT;
+        let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("WaterShadePass::uniform_layout"),
+            entries: &[uniform_entry(0, fragment), uniform_entry(1, fragment), uniform_entry(2, fragment)],
+        });
+        let camera = uniform_buffer::<CameraUniform>(device, "WaterShadePass::camera");
+        let light = uniform_buffer::<LightUniform>(device, "WaterShadePass::light");
+        let water = uniform_buffer::<WaterUniform>(device, "WaterShadePass::water");
+        let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("WaterShadePass::uniform_group"),
+            layout: &uniform_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: water.as_entire_binding() },
+            ],
+        });
+        let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
+        let float = wgpu::TextureSampleType::Float { filterable: true };
+        let (d2, cube) = (wgpu::TextureViewDimension::D2, wgpu::TextureViewDimension::Cube);
+        let input_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("WaterShadePass::input_layout"),
+            entries: &[
+                texture_entry(0, unfilterable, d2),
+                texture_entry(1, unfilterable, d2),
+                texture_entry(2, unfilterable, d2),
+                texture_entry(3, unfilterable, d2),
+                texture_entry(4, float, d2),
+                texture_entry(5, wgpu::TextureSampleType::Depth, d2),
+                texture_entry(6, float, cube),
+                sampler_entry(7),
+            ],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("WaterShadePass::pipeline_layout"),
+            bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
+            immediate_size: 0,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("WaterShadePass::shader"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::water_shade_module().into()),
+        });
+        let debug_targets = [opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
+        Self {
+            pipeline: fullscreen_pipeline(device, "WaterShadePass::pipeline", &layout, &module, "fs_main", &[opaque(output_format)]),
+            debug_pipeline: fullscreen_pipeline(device, "WaterShadePass::debug_pipeline", &layout, &module, "fs_debug", &debug_targets),
+            camera,
+            light,
+            water,
+            uniform_group,
+            input_layout,
+            sampler: linear_sampler(device, "WaterShadePass::sampler"),
+        }
+    }
+
+    /// The bind group over `inputs`.
+    pub fn bind(&self, device: &wgpu::Device, inputs: &ShadeInputs<'_>) -> wgpu::BindGroup {
+        let view = wgpu::BindingResource::TextureView;
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("WaterShadePass::input_group"),
+            layout: &self.input_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.surface_position) },
+                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.surface_normal) },
+                wgpu::BindGroupEntry { binding: 2, resource: view(inputs.ssr_hit) },
+                wgpu::BindGroupEntry { binding: 3, resource: view(inputs.ssr_fetches) },
+                wgpu::BindGroupEntry { binding: 4, resource: view(inputs.scene_color) },
+                wgpu::BindGroupEntry { binding: 5, resource: view(inputs.scene_depth) },
+                wgpu::BindGroupEntry { binding: 6, resource: view(inputs.environment) },
+                wgpu::BindGroupEntry { binding: 7, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+            ],
+        })
+    }
+
+    /// Uploads this frame's uniforms.
+    pub fn prepare(&self, queue: &wgpu::Queue, camera: &CameraUniform, light: &LightUniform, water: &WaterUniform) {
+        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
+        queue.write_buffer(&self.light, 0, bytemuck::bytes_of(light));
+        queue.write_buffer(&self.water, 0, bytemuck::bytes_of(water));
+    }
+
+    /// Shades the water over `color` (loaded); with `debug`, also writes the reflection layer
+    /// and trace data (cleared to zero first).
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        group: &wgpu::BindGroup,
+        color: &wgpu::TextureView,
+        debug: Option<(&wgpu::TextureView, &wgpu::TextureView)>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut colors = vec![color_attachment(color, None)];
+        if let Some((reflection, aux)) = debug {
+            colors.push(color_attachment(reflection, Some(wgpu::Color::TRANSPARENT)));
+            colors.push(color_attachment(aux, Some(wgpu::Color::TRANSPARENT)));
+        }
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("WaterShadePass::pass"),
+            color_attachments: &colors,
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(if debug.is_some() { &self.debug_pipeline } else { &self.pipeline });
+        pass.set_bind_group(0, &self.uniform_group, &[]);
+        pass.set_bind_group(1, group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
