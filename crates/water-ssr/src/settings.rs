@@ -503,6 +503,68 @@ mod tests {
         }
     }
 
+    /// Every validated field, set just outside its range: each is refused, naming itself.
+    #[test]
+    fn every_validated_field_is_refused_out_of_range() {
+        type Ssr = fn(&mut SsrSettings);
+        let ssr: [(&str, Ssr); 16] = [
+            ("ssr.max_steps", |s| s.max_steps = 4097),
+            ("ssr.step_size", |s| s.step_size = 100.5),
+            ("ssr.bias", |s| s.bias = -0.1),
+            ("ssr.refine_steps", |s| s.refine_steps = 65),
+            ("ssr.refine_bias", |s| s.refine_bias = 0.0),
+            ("ssr.thickness", |s| s.thickness = 0.0),
+            ("ssr.thickness", |s| s.thickness = f32::NAN),
+            ("ssr.stride", |s| s.stride = 0),
+            ("ssr.stride", |s| s.stride = 65),
+            ("ssr.jitter", |s| s.jitter = 1.01),
+            ("ssr.max_iterations", |s| s.max_iterations = 0),
+            ("ssr.max_iterations", |s| s.max_iterations = 8193),
+            ("ssr.hiz_start_steps", |s| s.hiz_start_steps = 17),
+            ("ssr.validation.edge_fade", |s| s.validation.edge_fade = 0.6),
+            ("ssr.validation.distance_fade", |s| s.validation.distance_fade = -1.0),
+            ("ssr.validation.camera_fade", |s| s.validation.camera_fade = 1.5),
+        ];
+        for (field, set) in ssr {
+            let mut s = SsrSettings::default();
+            set(&mut s);
+            assert_eq!(field_of(s.validate()), field);
+        }
+        type Water = fn(&mut WaterSettings);
+        let water: [(&str, Water); 10] = [
+            ("water.color[2]", |w| w.color[2] = 1.1),
+            ("water.diffuse", |w| w.diffuse = 1.1),
+            ("water.specular", |w| w.specular = 10.1),
+            ("water.specular_color[0]", |w| w.specular_color[0] = -0.1),
+            ("water.shininess", |w| w.shininess = 10_001.0),
+            ("water.reflectivity", |w| w.reflectivity = 1.1),
+            ("water.fresnel_f0", |w| w.fresnel_f0 = 1.1),
+            ("water.grid_resolution", |w| w.grid_resolution = 2049),
+            ("water.extent", |w| w.extent = 0.5),
+            ("water.waves[0].speed", |w| w.waves[0].speed = 1001.0),
+        ];
+        for (field, set) in water {
+            let mut w = WaterSettings::default();
+            set(&mut w);
+            assert_eq!(field_of(w.validate()), field);
+        }
+        type Sky = fn(&mut SkySettings);
+        let sky: [(&str, Sky); 6] = [
+            ("sky.horizon[1]", |s| s.horizon[1] = 2.0),
+            ("sky.ground[0]", |s| s.ground[0] = -1.0),
+            ("sky.sun_size_deg", |s| s.sun_size_deg = 0.01),
+            ("sky.sun_brightness", |s| s.sun_brightness = 1001.0),
+            ("sky.ambient", |s| s.ambient = 4.5),
+            ("sky.resolution", |s| s.resolution = 4097),
+        ];
+        for (field, set) in sky {
+            let mut s = SkySettings::default();
+            set(&mut s);
+            assert_eq!(field_of(s.validate()), field);
+        }
+        assert_eq!(field_of(SunSettings { color: [0.0, 1.5, 0.0], ..Default::default() }.validate()), "sun.color[1]");
+    }
+
     #[test]
     fn water_rejects_bad_waves_and_materials() {
         let d = WaterSettings::default();

@@ -10,7 +10,7 @@ use water_ssr_reference::{HitClass, Metrics, MetricsConfig};
 
 /// The command that regenerates docs/quality.md, from the repository root.
 pub const DOCS_COMMAND: &str = "WGPU_BACKEND=vulkan cargo run --release -p water-ssr-cli -- compare --suite all --method all \
---width 480 --height 270 --json docs/quality/results.json --out-dir docs/quality --report docs/quality.md --force";
+--width 640 --height 360 --json docs/quality/results.json --out-dir docs/quality --report docs/quality.md --force";
 
 /// One case judged for one method.
 #[derive(Debug, Clone, Serialize)]

@@ -204,7 +204,7 @@ impl Viewer {
         let mut encoder = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("Viewer::encoder") });
         if has_scene {
             let input = FrameInput { camera: self.camera.camera(), time: self.panel.time };
-            self.scene.render(&self.ctx.queue, &mut encoder, &input, self.panel.view);
+            self.scene.render(&self.ctx.queue, &mut encoder, &input, self.panel.view, self.panel.pyramid_level);
         }
         let egui_commands = self.egui_renderer.update_buffers(&self.ctx.device, &self.ctx.queue, &mut encoder, &jobs, &screen);
         self.compose(&mut encoder, &views, &jobs, &screen, has_scene);

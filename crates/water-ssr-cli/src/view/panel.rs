@@ -30,6 +30,8 @@ const THICKNESS: Range<f32> = 0.001..=100.0;
 const ITERATIONS: Range<u32> = 1..=8192;
 const STRIDE: Range<u32> = 1..=64;
 const START_STEPS: Range<u32> = 0..=16;
+/// Every level a pyramid can have; the pass clamps to the levels the size has.
+const PYRAMID_LEVELS: Range<u32> = 0..=(water_ssr::passes::ssr::pyramid::MAX_PYRAMID_LEVELS as u32 - 1);
 const UNIT: Range<f32> = 0.0..=1.0;
 const SPECULAR: Range<f32> = 0.0..=10.0;
 const SHININESS: Range<f32> = 1.0..=10_000.0;
@@ -80,6 +82,8 @@ pub struct PanelState {
     pub speed: f32,
     /// What the viewport shows.
     pub view: DebugView,
+    /// The depth pyramid level the pyramid view shows (0 = full size).
+    pub pyramid_level: u32,
     /// Split-screen A/B on.
     pub split: bool,
     /// Divider position, 0 (left) to 1 (right) of the viewport.
@@ -113,6 +117,7 @@ impl PanelState {
             paused: false,
             speed: 1.0,
             view: DebugView::Final,
+            pyramid_level: 2,
             split: false,
             divider: 0.5,
             vsync: true,
@@ -218,6 +223,9 @@ fn view(ui: &mut Ui, state: &mut PanelState, info: &PanelInfo<'_>) {
         }
     });
     ui.small(state.view.description());
+    if state.view == DebugView::Pyramid {
+        ui.add(Slider::new(&mut state.pyramid_level, PYRAMID_LEVELS).text("pyramid level"));
+    }
     ui.add(Slider::new(&mut state.render_scale, 0.25..=1.0).text("render scale"));
     ui.checkbox(&mut state.vsync, "vsync (V)");
     ui.horizontal(|ui| {

@@ -153,14 +153,21 @@ impl SceneView {
     }
 
     /// Records both sides' frames and uploads what the viewport will show.
-    pub fn render(&mut self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder, frame: &FrameInput, view: DebugView) {
+    pub fn render(
+        &mut self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &FrameInput,
+        view: DebugView,
+        pyramid_level: u32,
+    ) {
         for side in std::iter::once(&mut self.a).chain(self.b.as_mut()) {
             side.renderer.render(encoder, &side.color.view, frame);
             let ssr = side.renderer.ssr().clone();
             self.pass.prepare(
                 queue,
                 &side.bindings,
-                &DebugViewFrame { view, camera: &frame.camera, size: self.size, ssr: &ssr, pyramid_level: 2 },
+                &DebugViewFrame { view, camera: &frame.camera, size: self.size, ssr: &ssr, pyramid_level },
             );
         }
     }
