@@ -1,9 +1,10 @@
 //! Wall time of a whole frame (all passes, submit and wait) on the machine's adapter, for
-//! the seed's method with and without refinement, and with SSR off (the cost floor).
+//! the seed's method with and without refinement, DDA and Hi-Z at their defaults, and with
+//! SSR off (the cost floor).
 //! `cargo bench -p water-ssr --bench frame`; `WATER_SSR_BENCH_SIZE=1920x1080` for a real GPU.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
+use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, TraceMethod, OFFSCREEN_FORMAT};
 
 fn size() -> (u32, u32) {
     std::env::var("WATER_SSR_BENCH_SIZE")
@@ -19,8 +20,10 @@ fn frame(c: &mut Criterion) {
     let mut group = c.benchmark_group(format!("frame {}x{} {}", size.0, size.1, ctx.adapter_name()));
     group.sample_size(10);
     let variants = [
-        ("seed_linear_refined", SsrSettings::default()),
-        ("seed_linear_unrefined", SsrSettings { refine: false, ..SsrSettings::default() }),
+        ("seed_linear_refined", SsrSettings::seed()),
+        ("seed_linear_unrefined", SsrSettings { refine: false, ..SsrSettings::seed() }),
+        ("dda", SsrSettings { method: TraceMethod::Dda, ..SsrSettings::default() }),
+        ("hiz", SsrSettings { method: TraceMethod::HiZ, ..SsrSettings::default() }),
         ("ssr_off", SsrSettings { enabled: false, ..SsrSettings::default() }),
     ];
     for (name, ssr) in variants {
