@@ -2,10 +2,10 @@
 //! OBJ boat (tests/data/models), on flat water and on the built-in waves, rendered with SSR
 //! and judged against the reference's reflection hits.
 //!
-//! Bounds: reflection-hit IoU (GPU SSR coverage > 0.5 vs the reference's reflected-ray hits)
-//! at least 0.90, false-hit and missed-hit rates at most 0.10; measured on lavapipe at
-//! 256x144: IoU 0.947-0.971, false hits 0.041-0.051, missed 0.000-0.020. On flat water the
-//! reference must also match the GPU's exact planar mirror of the same mesh (IoU >= 0.98).
+//! Bounds: reflection-hit IoU (GPU SSR coverage > 0.5 vs the reference's reflected-ray hits),
+//! false-hit and missed-hit rates, each at the worst figure measured over the four cases plus
+//! a stated margin (see the constants). On flat water the reference must also match the
+//! GPU's exact planar mirror of the same mesh (IoU >= 0.98).
 //!
 //! Needs a GPU adapter; on a machine without one, lavapipe with `WGPU_BACKEND=vulkan`.
 
@@ -14,18 +14,26 @@ use std::path::Path;
 use water_ssr::mirror::render_planar_mirror;
 use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
 use water_ssr_assets::{load_model, ModelOptions, UpAxis};
+use water_ssr_test_support::{assert_clean, context};
 use water_ssr_reference::{compare, GpuFrame, Metrics, MetricsConfig, ReferenceImage};
 
 const SIZE: (u32, u32) = (256, 144);
-const MIN_HIT_IOU: f64 = 0.90;
-const MAX_FALSE_HIT_RATE: f64 = 0.10;
-const MAX_MISSED_HIT_RATE: f64 = 0.10;
+// Measured on lavapipe at 256x144 (true hits per case: 709-961):
+//   skiff.glb   flat: IoU 0.947, false 0.051, missed 0.020
+//   skiff.glb  waves: IoU 0.971, false 0.044, missed 0.005
+//   dinghy.obj  flat: IoU 0.953, false 0.042, missed 0.006
+//   dinghy.obj waves: IoU 0.966, false 0.041, missed 0.000
+// The margin on each rate is 0.01, about 7 to 10 pixels of the 700 to 960 hits: room for
+// rasterisation and rounding differences between drivers at the silhouette, but a regression
+// of one per cent of the hits fails. IoU moves by about the sum of the two rates' changes, so
+// its margin is 0.02.
+/// Lowest reflection-hit IoU: 0.947 measured, less 0.02.
+const MIN_HIT_IOU: f64 = 0.927;
+/// Highest false-hit rate: 0.051 measured, plus 0.01.
+const MAX_FALSE_HIT_RATE: f64 = 0.061;
+/// Highest missed-hit rate: 0.020 measured, plus 0.01.
+const MAX_MISSED_HIT_RATE: f64 = 0.030;
 const MIN_MIRROR_IOU: f64 = 0.98;
-
-fn context() -> GpuContext {
-    let _ = env_logger::builder().is_test(true).try_init();
-    GpuContext::new_headless().expect("no GPU adapter: install mesa-vulkan-drivers (lavapipe) and set WGPU_BACKEND=vulkan")
-}
 
 fn scene_with(model: &str, options: &ModelOptions, flat: bool) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/models").join(model);
@@ -85,5 +93,5 @@ fn loaded_models_ssr_agrees_with_the_reference() {
             }
         }
     }
-    assert_eq!(ctx.error_count(), 0, "wgpu validation errors");
+    assert_clean(&ctx);
 }

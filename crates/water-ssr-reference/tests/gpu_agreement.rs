@@ -8,15 +8,16 @@ use glam::Vec3;
 use water_ssr::mirror::render_planar_mirror;
 use water_ssr::readback::Image;
 use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
+use water_ssr_test_support::{assert_clean, context};
 use water_ssr_reference::color::srgb8;
 use water_ssr_reference::{render, PixelKind, ReferenceImage};
 
 const SIZE: (u32, u32) = (256, 144);
-
-fn context() -> GpuContext {
-    let _ = env_logger::builder().is_test(true).try_init();
-    GpuContext::new_headless().expect("no GPU adapter: install mesa-vulkan-drivers (lavapipe) and set WGPU_BACKEND=vulkan")
-}
+/// Sky pixels the default camera must judge before its sky colour counts: its horizon runs
+/// across the middle of the frame (measured on lavapipe at 256x144: 10699 of 36864 pixels), so
+/// fewer than 5000 means the sky comparison lost most of its pixels (a changed mask or
+/// camera) and an agreeing colour would prove little.
+const MIN_SKY_PIXELS: usize = 5000;
 
 struct Frame {
     color: Image<u8>,
@@ -91,7 +92,7 @@ fn reflection_mask_matches_the_planar_mirror_on_flat_water() {
         assert!(score >= 0.98, "camera {k}: reference vs planar mirror IoU {score:.4} < 0.98");
         assert!(mean_diff <= 0.003, "camera {k}: reflected colour differs by {mean_diff:.4} on average");
     }
-    assert_eq!(ctx.error_count(), 0, "wgpu validation errors");
+    assert_clean(&ctx);
 }
 
 /// The reference's water is the GPU's: same water pixels (including the hull clip seen from
@@ -102,7 +103,9 @@ fn water_mask_and_shading_match_the_gpu_on_waves() {
     let scene = Scene::default();
     let off = SsrSettings { enabled: false, ..SsrSettings::default() };
     let top = Camera { eye: Vec3::new(4.5, 11.0, 3.5), target: Vec3::ZERO, ..Camera::default() };
-    for (k, (camera, time)) in [(Camera::default(), 1.3), (top, 0.6)].into_iter().enumerate() {
+    // The top view looks down from 11 m and sees no sky at all (0 pixels measured): its sky
+    // colour is not judged; the default view's must be, over at least MIN_SKY_PIXELS.
+    for (k, (camera, time, judge_sky)) in [(Camera::default(), 1.3, true), (top, 0.6, false)].into_iter().enumerate() {
         let reference = render(&scene, &camera, time, SIZE).unwrap();
         let gpu = gpu_frame(&ctx, &scene, off.clone(), camera, time);
         let gpu_water: Vec<bool> = gpu.aux.data.chunks_exact(4).map(|p| p[0] > 0.5).collect();
@@ -132,7 +135,10 @@ fn water_mask_and_shading_match_the_gpu_on_waves() {
         assert!(water_iou >= 0.995, "camera {k}: water masks IoU {water_iou:.4} < 0.995");
         assert!(water_diff <= 0.003, "camera {k}: water colour differs by {water_diff:.4}");
         assert!(boat_diff <= 0.003, "camera {k}: boat colour differs by {boat_diff:.4}");
-        assert!(sky_diff <= 0.003, "camera {k}: sky colour differs by {sky_diff:.4}");
+        if judge_sky {
+            assert!(sky_n >= MIN_SKY_PIXELS, "camera {k}: only {sky_n} sky pixels to judge the sky colour on (at least {MIN_SKY_PIXELS})");
+            assert!(sky_diff <= 0.003, "camera {k}: sky colour differs by {sky_diff:.4}");
+        }
     }
-    assert_eq!(ctx.error_count(), 0, "wgpu validation errors");
+    assert_clean(&ctx);
 }

@@ -9,42 +9,10 @@ use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererCon
 /// Test image size: small, because lavapipe runs on the CPU.
 pub const SIZE: (u32, u32) = (320, 180);
 
-/// Counts warnings and errors that wgpu (core or the Vulkan validation layers, through
-/// wgpu-hal) logs, and prints every record.
-struct WgpuLogCounter;
-
-static WGPU_COMPLAINTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-
-impl log::Log for WgpuLogCounter {
-    fn enabled(&self, m: &log::Metadata<'_>) -> bool {
-        m.level() <= log::Level::Warn
-    }
-    fn log(&self, r: &log::Record<'_>) {
-        if self.enabled(r.metadata()) {
-            if r.target().starts_with("wgpu") || r.target().starts_with("naga") || r.target().starts_with("water_ssr") {
-                WGPU_COMPLAINTS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-            }
-            eprintln!("[{} {}] {}", r.level(), r.target(), r.args());
-        }
-    }
-    fn flush(&self) {}
-}
-
-/// A headless context, or a panic telling how to get lavapipe. Debug builds (and
-/// `WGPU_VALIDATION=1`) turn on the Vulkan validation layers when they are installed.
-pub fn context() -> GpuContext {
-    if log::set_logger(&WgpuLogCounter).is_ok() {
-        log::set_max_level(log::LevelFilter::Warn);
-    }
-    GpuContext::new_headless().expect("no GPU adapter: install mesa-vulkan-drivers (lavapipe) and set WGPU_BACKEND=vulkan")
-}
-
-/// Asserts that wgpu reported no validation error and logged no warning or error so far.
-pub fn assert_clean(ctx: &GpuContext) {
-    assert_eq!(ctx.error_count(), 0, "wgpu validation errors (see the log above)");
-    let logged = WGPU_COMPLAINTS.load(std::sync::atomic::Ordering::SeqCst);
-    assert_eq!(logged, 0, "wgpu logged {logged} warning(s) or error(s) (see the log above)");
-}
+/// The headless context and the cleanliness check are the workspace's shared ones
+/// (`water-ssr-test-support`): `assert_clean` fails on any validation error and on any
+/// warning or error that wgpu, wgpu-hal, naga or water-ssr logged.
+pub use water_ssr_test_support::{assert_clean, context};
 
 /// One rendered frame: final image and the water pass's debug outputs.
 pub struct Frame {
