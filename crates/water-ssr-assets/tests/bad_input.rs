@@ -21,6 +21,7 @@ struct Case {
     file: String,
     names: Option<String>,
     expect: String,
+    mentions: Option<String>,
 }
 
 fn manifest() -> Manifest {
@@ -54,13 +55,15 @@ fn every_bad_file_is_refused_with_one_line_naming_it() {
             Err(_) => failures.push(format!("{}: panicked", case.file)),
             Ok(Ok(())) => failures.push(format!("{}: was accepted", case.file)),
             Ok(Err(msg)) => {
-                let ok = msg.starts_with(&named.display().to_string()) && msg.contains(&case.expect) && !msg.contains('\n');
+                let mentions = case.mentions.as_deref().is_none_or(|m| msg.contains(m));
+                let ok = msg.starts_with(&named.display().to_string()) && msg.contains(&case.expect) && mentions && !msg.contains('\n');
                 if !ok {
                     failures.push(format!(
-                        "{}: got `{msg}`, expected a line starting with {} containing `{}`",
+                        "{}: got `{msg}`, expected a line starting with {} containing `{}`{}",
                         case.file,
                         named.display(),
-                        case.expect
+                        case.expect,
+                        case.mentions.as_deref().map(|m| format!(" and `{m}`")).unwrap_or_default()
                     ));
                 }
             }

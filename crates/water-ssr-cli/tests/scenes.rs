@@ -6,18 +6,25 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use water_ssr_test_support::child::run_clean;
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// Runs the binary with `RUST_LOG=warn` set on it, and fails on any warning or error that
+/// wgpu, naga or water-ssr logged (the `warning:` lines about the user's files are the
+/// program's own output, not log records).
 fn water_ssr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(args).env_remove("RUST_LOG").output().expect("the binary runs")
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));
+    run_clean(&format!("water-ssr {args:?}"), cmd.args(args))
 }
 
 struct Case {
     file: String,
     names: Option<String>,
     expect: String,
+    mentions: Option<String>,
 }
 
 /// The `[[case]]` tables of expected.toml: one `key = "string"` per line (the file is kept
@@ -29,12 +36,13 @@ fn cases() -> Vec<Case> {
     let mut cases: Vec<Case> = Vec::new();
     for line in text.lines() {
         if line == "[[case]]" {
-            cases.push(Case { file: String::new(), names: None, expect: String::new() });
+            cases.push(Case { file: String::new(), names: None, expect: String::new(), mentions: None });
         } else if let (Some(case), Some(value)) = (cases.last_mut(), string(line)) {
             match line.split(' ').next() {
                 Some("file") => case.file = value,
                 Some("names") => case.names = Some(value),
                 Some("expect") => case.expect = value,
+                Some("mentions") => case.mentions = Some(value),
                 _ => panic!("unexpected line in expected.toml: {line}"),
             }
         }
@@ -60,7 +68,9 @@ fn every_bad_file_gives_exit_code_2_and_one_line_naming_it() {
             water_ssr(&["render", "--width", "16", "--height", "9", "--out", out_png.to_str().unwrap(), flag, path.to_str().unwrap()]);
         let err = stderr(&out);
         let named = dir.join(case.names.as_deref().unwrap_or(&case.file));
-        let line_ok = err.lines().count() == 1 && err.starts_with(&format!("error: {}", named.display())) && err.contains(&case.expect);
+        let mentions = case.mentions.as_deref().is_none_or(|m| err.contains(m));
+        let line_ok =
+            err.lines().count() == 1 && err.starts_with(&format!("error: {}", named.display())) && err.contains(&case.expect) && mentions;
         if out.status.code() != Some(2) || !line_ok {
             failures.push(format!("{}: exit {:?}, stderr `{}`", case.file, out.status.code(), err.trim_end()));
         }
@@ -74,7 +84,9 @@ fn scene_check_refuses_bad_scene_files_too() {
     let path = root().join("tests/data/bad/unknown-key.toml");
     let out = water_ssr(&["scene", "--check", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("unknown-key.toml:2:1: unknown field `colour`"), "{}", stderr(&out));
+    // The project's words: the file, line and column, and the key as the file spells it.
+    let err = stderr(&out);
+    assert!(err.contains("unknown-key.toml:2:1: ") && err.contains("(at `colour = [1.0, 0.9, 0.8]`)"), "{err}");
 }
 
 #[test]
@@ -145,6 +157,7 @@ fn every_rendering_subcommand_refuses_a_bad_model_before_opening_anything() {
         assert!(stderr(&out).contains("index 7 is out of range for 3 vertices"), "{sub}: {}", stderr(&out));
         let out = water_ssr(&[sub, "--scene", scene.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(2), "{sub}: {}", stderr(&out));
-        assert!(stderr(&out).contains("type-error.toml:3:13: invalid type"), "{sub}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains("type-error.toml:3:13: ") && err.contains("(at `intensity = \"bright\"`)"), "{sub}: {err}");
     }
 }
