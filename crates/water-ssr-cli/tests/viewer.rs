@@ -12,6 +12,8 @@ use std::process::{Command, Output, Stdio};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
+use water_ssr_test_support::child::{assert_no_gpu_complaints, logged};
+
 /// Window size of the screenshot tests, in logical pixels: a 320x240 scene beside the panel.
 const WIDTH: u32 = 610;
 const HEIGHT: u32 = 240;
@@ -64,6 +66,8 @@ fn launch(args: &[&str], env: &[(&str, &str)]) -> Output {
         cmd.env("WGPU_DEBUG", "0");
     }
     cmd.envs(env.iter().copied());
+    // Every warning and error is logged, whatever the developer's shell sets.
+    logged(&mut cmd);
     run_with_timeout(cmd)
 }
 
@@ -84,24 +88,10 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Warnings and errors that wgpu, naga or the viewer logged (env_logger's `[time LEVEL
-/// target] message` lines): with the Vulkan validation layers on, they are bugs.
-fn gpu_complaints(stderr: &str) -> Vec<&str> {
-    stderr
-        .lines()
-        .filter(|line| {
-            let mut words = line.strip_prefix('[').unwrap_or("").split_whitespace().skip(1);
-            let (level, target) = (words.next().unwrap_or(""), words.next().unwrap_or(""));
-            matches!(level, "WARN" | "ERROR") && ["wgpu", "naga", "water_ssr"].iter().any(|t| target.starts_with(t))
-        })
-        .collect()
-}
-
+/// Warnings and errors of wgpu, naga or the viewer in the child's stderr (the shared scan of
+/// `water-ssr-test-support`, which `launch` prepares by setting `RUST_LOG` on the child).
 fn assert_clean(what: &str, o: &Output) {
-    let err = stderr(o);
-    let complaints = gpu_complaints(&err);
-    assert!(complaints.is_empty(), "{what}: wgpu logged warnings or errors:\n{}", complaints.join("\n"));
-    assert!(!err.contains("panicked"), "{what}:\n{err}");
+    assert_no_gpu_complaints(what, o);
 }
 
 /// A screenshot with the viewer's statistics.
@@ -273,49 +263,74 @@ fn hidpi_scale_factor_renders_at_physical_size_and_vsync_can_be_off() {
     assert_eq!(shot.stats["render_size"], serde_json::json!([vw, vh]), "the scene renders at full physical resolution");
 }
 
-#[test]
-fn resize_storm_handles_zero_sizes_without_errors_or_leaks() {
-    let stats = scratch().join("storm.json");
-    let out = launch(
-        &[
-            "--width",
-            "320",
-            "--height",
-            "240",
-            "--frames",
-            "3",
-            "--resize-storm",
-            "50",
-            "--max-steps",
-            "16",
-            "--stats",
-            stats.to_str().unwrap(),
-            "--force",
-        ],
-        &[],
-    );
-    assert!(out.status.success(), "resize storm failed ({}):\n{}", out.status, stderr(&out));
-    assert_clean("resize storm", &out);
+/// The storm's window: the scene alone (no panel, full render scale), so that the 3D
+/// target's size is the window's; paused, so that frames drawn at different moments show the
+/// same instant of the animation.
+const STORM_ARGS: [&str; 9] = ["--width", "320", "--height", "240", "--max-steps", "16", "--hide-panel", "--paused", "--force"];
+
+/// Runs the viewer with [`STORM_ARGS`], `--frames frames`, a screenshot of the last frame
+/// and the statistics, plus `extra`.
+fn storm_run(name: &str, frames: u32, extra: &[&str]) -> (serde_json::Value, image::RgbaImage) {
+    let png = scratch().join(format!("{name}.png"));
+    let stats = scratch().join(format!("{name}.json"));
+    let frames = frames.to_string();
+    let mut args: Vec<&str> = STORM_ARGS.to_vec();
+    args.extend(["--frames", &frames, "--screenshot", png.to_str().unwrap(), "--stats", stats.to_str().unwrap()]);
+    args.extend_from_slice(extra);
+    let out = launch(&args, &[]);
+    assert!(out.status.success(), "{name} failed ({}):\n{}", out.status, stderr(&out));
+    assert_clean(name, &out);
     let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
-    assert_eq!(s["storm_steps"], 50);
-    assert_eq!(s["storm_restored"], true);
-    assert_eq!(s["validation_errors"], 0);
-    assert!(s["resize_events"].as_u64().unwrap() >= 51, "{s}");
-    assert!(s["zero_size_events"].as_u64().unwrap() >= 20, "0x0, 0xN and Nx0 sizes were handled: {s}");
+    assert_eq!(s["validation_errors"], 0, "{name}: {s}");
+    let shot = image::open(&png).unwrap_or_else(|e| panic!("{name}: no screenshot of a frame after the storm ({e}): {s}"));
+    (s, shot.to_rgba8())
+}
+
+/// Frames the storm run presents in all. The storm itself presents one frame per non-zero
+/// size (31 measured: the first frame and 30 of the 50 sizes) and ends by asking for the
+/// window's size back; with `--frames 3` the viewer exits in that same redraw, before drawing
+/// at the restored size (the report's `window` then reads 250x180, the last storm size). A
+/// total well above what the storm presents leaves frames to draw after it.
+const STORM_FRAMES: u32 = 45;
+
+/// The storm (the test hook cycles the window through 50 sizes, 20 of them zero in one or
+/// both directions, then restores it) is judged by what the renderer did, not by the hook's
+/// own tallies:
+/// - after it, the surface texture of the last presented frame and the 3D target are the
+///   window's 320x240, and the screenshot of that frame (a copy of the surface texture) too;
+/// - frames were presented through it: one after every step to a non-zero size, and after
+///   the storm at the restored size;
+/// - the last frame after the storm is the image a fresh viewer at 320x240 draws;
+/// - no live wgpu object leaked.
+#[test]
+fn resize_storm_ends_at_the_window_size_with_the_fresh_image_and_no_leaks() {
+    let (s, after_storm) = storm_run("storm", STORM_FRAMES, &["--resize-storm", "50"]);
+    let (fresh_stats, fresh) = storm_run("storm_fresh", 3, &[]);
+    eprintln!(
+        "storm: {} frames presented, {} skipped; fresh: {} presented; window {}, render size {}",
+        s["frames"], s["skipped"], fresh_stats["frames"], s["window"], s["render_size"]
+    );
+    assert_eq!(s["window"], serde_json::json!([320, 240]), "the last presented surface texture has the window's size: {s}");
+    assert_eq!(s["render_size"], serde_json::json!([320, 240]), "the 3D target follows the window: {s}");
+    assert_eq!(fresh_stats["render_size"], s["render_size"]);
+    // 30 non-zero storm sizes and the first frame; the zero sizes draw nothing.
+    assert!(s["frames"].as_u64().unwrap() > 31, "frames were presented through and after the storm: {s}");
     assert!(s["skipped"].as_u64().unwrap() >= 1, "zero-size frames are skipped: {s}");
-    assert!(s["frames"].as_u64().unwrap() >= 3);
+
+    assert_eq!(after_storm.dimensions(), (320, 240), "the frame after the storm is drawn at the window's size");
+    assert_eq!(fresh.dimensions(), (320, 240));
+    let differing = after_storm.pixels().zip(fresh.pixels()).filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 1)).count();
+    if differing > 0 {
+        eprintln!("see {} and {}", scratch().join("storm.png").display(), scratch().join("storm_fresh.png").display());
+    }
+    assert_eq!(differing, 0, "the frame after the storm differs from a fresh viewer's at {differing} pixels");
+
     let (first, last, max) = (&s["live_first"], &s["live_last"], &s["live_max"]);
     for kind in ["textures", "buffers", "texture_views", "bind_groups"] {
         assert!(first[kind].as_u64().unwrap() > 0, "{kind} are counted: {s}");
         assert_eq!(last[kind], first[kind], "live {kind} grew over the storm: {s}");
         assert_eq!(max[kind], first[kind], "live {kind} peaked above the start: {s}");
     }
-}
-
-#[test]
-fn gpu_complaints_are_recognised() {
-    let log = "[2026-01-01T00:00:00Z WARN  wgpu_hal::vulkan::instance] VALIDATION x\n[2026-01-01T00:00:00Z WARN  winit::x11] fine\nplain";
-    assert_eq!(gpu_complaints(log), vec!["[2026-01-01T00:00:00Z WARN  wgpu_hal::vulkan::instance] VALIDATION x"]);
 }
 
 #[test]
@@ -335,7 +350,9 @@ fn without_a_display_it_points_to_render_and_exits_2() {
         if let Some(d) = display {
             cmd.env("DISPLAY", d);
         }
+        logged(&mut cmd);
         let out = run_with_timeout(cmd);
+        assert_clean(&format!("{args:?} {display:?}"), &out);
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{args:?} {display:?}: {err}");
         assert!(err.contains("water-ssr render"), "{args:?} {display:?}: {err}");
@@ -349,7 +366,9 @@ fn an_existing_screenshot_is_refused_before_any_window_opens() {
     std::fs::write(&path, b"keep me").unwrap();
     let mut cmd = Command::new(bin());
     cmd.args(["view", "--frames", "1", "--screenshot", path.to_str().unwrap()]).env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
+    logged(&mut cmd);
     let out = run_with_timeout(cmd);
+    assert_clean("existing screenshot", &out);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("--force"), "{}", stderr(&out));
     assert_eq!(std::fs::read(&path).unwrap(), b"keep me");
