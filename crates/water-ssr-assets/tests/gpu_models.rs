@@ -14,8 +14,8 @@ use std::path::Path;
 use water_ssr::mirror::render_planar_mirror;
 use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
 use water_ssr_assets::{load_model, ModelOptions, UpAxis};
-use water_ssr_test_support::{assert_clean, context};
 use water_ssr_reference::{compare, GpuFrame, Metrics, MetricsConfig, ReferenceImage};
+use water_ssr_test_support::{assert_clean, context};
 
 const SIZE: (u32, u32) = (256, 144);
 // Measured on lavapipe at 256x144 (true hits per case: 709-961):

@@ -76,7 +76,8 @@ fn a_broken_mtl_is_a_warning_and_the_model_is_drawn_without_materials() {
     assert_eq!(broken.warnings.len(), 1, "{:?}", broken.warnings);
     let w = &broken.warnings[0];
     assert!(
-        w.contains(&format!("the material file {} is not valid MTL", mtl.display())) && w.ends_with("the model is drawn without its materials"),
+        w.contains(&format!("the material file {} is not valid MTL", mtl.display()))
+            && w.ends_with("the model is drawn without its materials"),
         "the warning names the MTL file and says what happens: {w}"
     );
     assert_eq!(broken.stats.triangles, 4, "the geometry still loads");

@@ -258,7 +258,10 @@ fn model_and_scene_files_change_the_image() {
     let out = render(&dir.join("skiff.png"), &["--no-ssr", "--model", model.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("skiff.glb: 840 triangles") && stderr.contains("placement:"), "the model and its placement are reported: {stderr}");
+    assert!(
+        stderr.contains("skiff.glb: 840 triangles") && stderr.contains("placement:"),
+        "the model and its placement are reported: {stderr}"
+    );
     let skiff = image::open(dir.join("skiff.png")).unwrap().to_rgba8();
     let middle = |x: u32, y: u32| (W / 4..W * 3 / 4).contains(&x) && (H / 4..H * 3 / 4).contains(&y);
     let changed = differing(&base, &skiff, 8, middle).len();

@@ -8,9 +8,9 @@ use glam::Vec3;
 use water_ssr::mirror::render_planar_mirror;
 use water_ssr::readback::Image;
 use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
-use water_ssr_test_support::{assert_clean, context};
 use water_ssr_reference::color::srgb8;
 use water_ssr_reference::{render, PixelKind, ReferenceImage};
+use water_ssr_test_support::{assert_clean, context};
 
 const SIZE: (u32, u32) = (256, 144);
 /// Sky pixels the default camera must judge before its sky colour counts: its horizon runs
