@@ -43,6 +43,16 @@ fn colors(model: &LoadedModel) -> Vec<[f32; 3]> {
     model.mesh.vertices.iter().map(|v| v.color).collect()
 }
 
+/// The model loaded with exactly one warning, which contains every one of `parts` (the
+/// file it is about and what happens, in the project's words).
+fn assert_one_warning_saying(model: &LoadedModel, parts: &[&str]) {
+    assert_eq!(model.warnings.len(), 1, "{:?}", model.warnings);
+    let w = &model.warnings[0];
+    for part in parts {
+        assert!(w.contains(part), "the warning should say `{part}`: {w}");
+    }
+}
+
 /// The linear value of sRGB byte `s`.
 fn linear(s: u8) -> f32 {
     let c = f32::from(s) / 255.0;
@@ -73,12 +83,9 @@ fn a_broken_mtl_is_a_warning_and_the_model_is_drawn_without_materials() {
     write_mtl(&dir, "newmtl paint\nKd red green blue\n");
     let broken = load(&write_obj(&dir, Some("paint.mtl")));
     let mtl = dir.join("paint.mtl");
-    assert_eq!(broken.warnings.len(), 1, "{:?}", broken.warnings);
-    let w = &broken.warnings[0];
-    assert!(
-        w.contains(&format!("the material file {} is not valid MTL", mtl.display()))
-            && w.ends_with("the model is drawn without its materials"),
-        "the warning names the MTL file and says what happens: {w}"
+    assert_one_warning_saying(
+        &broken,
+        &[&format!("the material file {} is not valid MTL", mtl.display()), "the model is drawn without its materials"],
     );
     assert_eq!(broken.stats.triangles, 4, "the geometry still loads");
     let plain = load(&write_obj(&folder("no_mtl"), None));
@@ -91,12 +98,9 @@ fn a_missing_texture_is_a_warning_and_the_material_colour_is_kept() {
     write_mtl(&dir, "newmtl paint\nKd 0.2 0.4 0.6\nmap_Kd no-such-image.png\n");
     let model = load(&write_obj(&dir, Some("paint.mtl")));
     let texture = dir.join("no-such-image.png");
-    assert_eq!(model.warnings.len(), 1, "{:?}", model.warnings);
-    let w = &model.warnings[0];
-    assert!(
-        w.contains(&format!("the texture {} of material `paint` does not exist", texture.display()))
-            && w.contains("the material's colour is used without it"),
-        "the warning names the texture and the material: {w}"
+    assert_one_warning_saying(
+        &model,
+        &[&format!("the texture {} of material `paint` does not exist", texture.display()), "the material's colour is used without it"],
     );
     assert_eq!(model.stats.textures, 0);
     assert!(colors(&model).iter().all(|c| *c == [0.2, 0.4, 0.6]), "Kd without the texture: {:?}", colors(&model));
