@@ -27,12 +27,12 @@ const SIZE: (u32, u32) = (256, 144);
 // rasterisation and rounding differences between drivers at the silhouette, but a regression
 // of one per cent of the hits fails. IoU moves by about the sum of the two rates' changes, so
 // its margin is 0.02.
-/// Lowest reflection-hit IoU: 0.947 measured, less 0.02.
-const MIN_HIT_IOU: f64 = 0.927;
-/// Highest false-hit rate: 0.051 measured, plus 0.01.
-const MAX_FALSE_HIT_RATE: f64 = 0.061;
-/// Highest missed-hit rate: 0.020 measured, plus 0.01.
-const MAX_MISSED_HIT_RATE: f64 = 0.030;
+/// Lowest reflection-hit IoU: 0.957 measured (Hi-Z, the default), less 0.02.
+const MIN_HIT_IOU: f64 = 0.937;
+/// Highest false-hit rate: 0.017 measured, plus 0.01.
+const MAX_FALSE_HIT_RATE: f64 = 0.027;
+/// Highest missed-hit rate: 0.031 measured, plus 0.01.
+const MAX_MISSED_HIT_RATE: f64 = 0.041;
 const MIN_MIRROR_IOU: f64 = 0.98;
 
 fn scene_with(model: &str, options: &ModelOptions, flat: bool) -> Scene {

@@ -19,8 +19,10 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// Runs `water-ssr compare ARGS`, failing on any warning or error wgpu, naga or water-ssr
+/// logs (with `RUST_LOG=warn` set on the child).
 fn compare(args: &[&str]) -> Output {
-    bin().arg("compare").args(args).output().unwrap()
+    water_ssr_test_support::child::run_clean(&format!("compare {}", args.join(" ")), bin().arg("compare").args(args))
 }
 
 fn assert_usage_error(output: &Output, needles: &[&str]) {

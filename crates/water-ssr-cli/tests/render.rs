@@ -162,9 +162,11 @@ fn flat_time_and_no_refine_change_the_water_where_they_should() {
     assert!(sky_base[2] > sky_base[0], "the corner is sky (blue): {sky_base:?}");
 
     // --flat: the waves are gone, so the water looks different, the sky does not; and
-    // nothing moves any more: the same image at another time.
+    // nothing moves any more: the same image at another time. Near water seen from above
+    // reflects little (Schlick's Fresnel, F0 = 0.02), so its change is a few levels: more
+    // than 2 counts.
     let flat = image_of(&dir, "flat", &["--flat"]);
-    let changed = differing(&base, &flat, 8, water_rows).len();
+    let changed = differing(&base, &flat, 2, water_rows).len();
     assert!(changed * 2 > WATER_PIXELS, "--flat changes most water pixels: {changed} of {WATER_PIXELS}");
     assert!(differing(&base, &flat, 0, sky_corner).is_empty(), "--flat leaves the sky alone");
     let flat_later = image_of(&dir, "flat_later", &["--flat", "--time", "2.5"]);
@@ -172,16 +174,21 @@ fn flat_time_and_no_refine_change_the_water_where_they_should() {
 
     // --time: the waves move; the sky does not.
     let later = image_of(&dir, "later", &["--time", "2.5"]);
-    let changed = differing(&base, &later, 8, water_rows).len();
+    let changed = differing(&base, &later, 2, water_rows).len();
     assert!(changed * 2 > WATER_PIXELS, "--time 2.5 moves the waves: {changed} of {WATER_PIXELS} water pixels change");
     assert!(differing(&base, &later, 0, sky_corner).is_empty(), "--time leaves the sky alone");
 
-    // --no-refine changes the reflection of the boat, and only it: every pixel it changes
-    // is one that SSR changes at all (compared with --no-ssr).
-    let no_refine = image_of(&dir, "no_refine", &["--no-refine"]);
+    // --no-refine changes the linear march's reflection of the boat, and only it: every
+    // pixel it changes is one where SSR (refined or not) changes the image at all, against
+    // --no-ssr.
+    let linear = image_of(&dir, "linear", &["--method", "linear"]);
+    let no_refine = image_of(&dir, "no_refine", &["--method", "linear", "--no-refine"]);
     let no_ssr = image_of(&dir, "no_ssr", &["--no-ssr"]);
-    let refined = differing(&base, &no_refine, 2, |_, _| true);
-    let reflected = differing(&base, &no_ssr, 0, |_, _| true);
+    let refined = differing(&linear, &no_refine, 2, |_, _| true);
+    let mut reflected = differing(&linear, &no_ssr, 0, |_, _| true);
+    reflected.extend(differing(&no_refine, &no_ssr, 0, |_, _| true));
+    reflected.sort_unstable();
+    reflected.dedup();
     eprintln!("--no-refine changes {} pixels; SSR changes {}", refined.len(), reflected.len());
     assert!(refined.len() >= 20, "--no-refine changes the reflection: {} pixels", refined.len());
     let outside: Vec<_> = refined.iter().filter(|p| !reflected.contains(p)).collect();

@@ -316,6 +316,22 @@ fn resize_storm_ends_at_the_window_size_with_the_fresh_image_and_no_leaks() {
     // 30 non-zero storm sizes and the first frame; the zero sizes draw nothing.
     assert!(s["frames"].as_u64().unwrap() > 31, "frames were presented through and after the storm: {s}");
     assert!(s["skipped"].as_u64().unwrap() >= 1, "zero-size frames are skipped: {s}");
+    // What the renderer drew, size by size: never a zero-size surface; the storm's sizes
+    // (X11 applies them later, so not each one need reach a frame); and at the end the
+    // window's, the 3D target following it.
+    let runs = s["presented_sizes"].as_array().expect("presented_sizes");
+    let presented: u64 = runs.iter().map(|r| r["frames"].as_u64().unwrap()).sum();
+    assert_eq!(presented, s["frames"].as_u64().unwrap(), "every presented frame is in a run: {s}");
+    for r in runs {
+        let [w, h] = [0, 1].map(|i| r["surface"][i].as_u64().unwrap());
+        assert!(w > 0 && h > 0, "a zero-size surface was presented: {r}");
+    }
+    let sizes: std::collections::BTreeSet<String> = runs.iter().map(|r| r["surface"].to_string()).collect();
+    eprintln!("presented at {} surface sizes: {sizes:?}", sizes.len());
+    assert!(sizes.len() >= 4, "frames must be presented at the storm's sizes, not only the window's: {sizes:?}");
+    let last = runs.last().expect("frames were presented");
+    assert_eq!((&last["surface"], &last["render"]), (&serde_json::json!([320, 240]), &serde_json::json!([320, 240])), "{s}");
+    assert!(s["frames_after_storm"].as_u64().unwrap() >= 1, "frames were presented after the storm: {s}");
 
     assert_eq!(after_storm.dimensions(), (320, 240), "the frame after the storm is drawn at the window's size");
     assert_eq!(fresh.dimensions(), (320, 240));

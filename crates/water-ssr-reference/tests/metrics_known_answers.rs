@@ -8,7 +8,7 @@ use water_ssr::readback::Image;
 use water_ssr_reference::color::srgb8;
 use water_ssr_reference::heatmap::{class_color, heat_map};
 use water_ssr_reference::metrics::PSNR_CAP_DB;
-use water_ssr_reference::{compare, Comparison, GpuFrame, HitClass, MetricsConfig, Pixel, PixelKind, ReferenceImage};
+use water_ssr_reference::{compare, Comparison, GpuFrame, HitClass, HitVisibility, MetricsConfig, Pixel, PixelKind, ReferenceImage};
 
 /// The linear value whose sRGB encoding is byte `s` (the inverse of the sRGB curve).
 fn linear(s: u8) -> f32 {
@@ -23,7 +23,9 @@ fn linear(s: u8) -> f32 {
 /// GPU layer of coverage 1 is exactly its SSR colour).
 fn water(reflected: f32, hit: Option<f32>) -> Pixel {
     let c = Vec3::splat(reflected);
-    Pixel { kind: PixelKind::Water, color: c, reflected: c, sky: Vec3::ZERO, hit_distance: hit, surface: None }
+    // A true hit point the camera sees: its misses count as avoidable.
+    let hit_visibility = hit.map(|_| HitVisibility::OnScreen);
+    Pixel { kind: PixelKind::Water, color: c, reflected: c, sky: Vec3::ZERO, hit_distance: hit, surface: None, hit_visibility }
 }
 
 /// The GPU side of a test case: per pixel, whether the GPU sees water, its SSR colour

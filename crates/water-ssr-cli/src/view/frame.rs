@@ -51,6 +51,17 @@ impl Live {
     }
 }
 
+/// A run of consecutive frames presented at one surface and 3D render size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PresentedSize {
+    /// Surface (window) texture size, pixels.
+    pub surface: [u32; 2],
+    /// 3D render size, pixels (0x0 when the viewport had no room for the scene).
+    pub render: [u32; 2],
+    /// Frames presented in a row at these sizes.
+    pub frames: u32,
+}
+
 /// What the `--stats` test hook writes.
 #[derive(Debug, Default, Serialize)]
 pub struct Report {
@@ -74,6 +85,10 @@ pub struct Report {
     pub storm_steps: u32,
     /// Whether the storm restored the starting size.
     pub storm_restored: bool,
+    /// Frames presented after the storm restored the starting size.
+    pub frames_after_storm: u32,
+    /// Every run of frames presented at one size, in order: what the renderer really drew.
+    pub presented_sizes: Vec<PresentedSize>,
     /// Live objects after the first frame.
     pub live_first: Option<Live>,
     /// Live objects after the last frame.
@@ -224,6 +239,8 @@ impl Viewer {
         }
         self.report.window = [size.0, size.1];
         self.report.pixels_per_point = ppp;
+        let render = if has_scene { self.scene.size().into() } else { [0, 0] };
+        self.note_presented([size.0, size.1], render);
         Ok(true)
     }
 
@@ -306,8 +323,23 @@ impl Viewer {
         }
     }
 
+    /// Whether the resize storm still runs: until its steps are done, the starting size is
+    /// asked for again, and a frame has been presented after that.
     pub(super) fn storm_pending(&self) -> bool {
-        self.script.resize_storm.is_some_and(|n| self.report.storm_steps < n || !self.report.storm_restored)
+        let r = &self.report;
+        self.script.resize_storm.is_some_and(|n| r.storm_steps < n || !r.storm_restored || r.frames_after_storm == 0)
+    }
+
+    /// Counts a presented frame into [`Report::presented_sizes`].
+    fn note_presented(&mut self, surface: [u32; 2], render: [u32; 2]) {
+        let r = &mut self.report;
+        if r.storm_restored {
+            r.frames_after_storm += 1;
+        }
+        match r.presented_sizes.last_mut() {
+            Some(last) if last.surface == surface && last.render == render => last.frames += 1,
+            _ => r.presented_sizes.push(PresentedSize { surface, render, frames: 1 }),
+        }
     }
 
     /// One step of the resize storm: the window is asked for a new size (X11 applies it

@@ -208,9 +208,7 @@ mod tests {
     use super::*;
     use water_ssr::uniforms::{ssr_flags, LightUniform, SsrUniform, WaterUniform};
 
-    pub(crate) fn context() -> GpuContext {
-        GpuContext::new_headless().expect("no GPU adapter: install mesa-vulkan-drivers (lavapipe) and set WGPU_BACKEND=vulkan")
-    }
+    use water_ssr_test_support::{assert_clean, context};
 
     #[test]
     fn sync_applies_settings_split_and_debug_outputs_and_refuses_zero_sizes() {
@@ -235,7 +233,7 @@ mod tests {
         assert_eq!(view.renderer_a().scene().water, water, "rebuilding for the view keeps the edited scene");
         assert!(view.resize(&ctx.device, (0, 24)).is_err());
         assert_eq!((view.size(), view.renderer_a().size()), ((32, 24), (32, 24)));
-        assert_eq!(ctx.error_count(), 0);
+        assert_clean(&ctx);
     }
 
     /// The panel's state, edited as its widgets edit it, reaches the GPU uniforms.
@@ -261,7 +259,7 @@ mod tests {
         let light = LightUniform::new(&view.renderer_a().scene().sun, &view.renderer_a().scene().sky);
         let expected = LightUniform::new(&panel.sun, &panel.sky);
         assert_eq!(light.sun_dir, expected.sun_dir);
-        assert_eq!(ctx.error_count(), 0);
+        assert_clean(&ctx);
         panel.ssr.max_steps = 4097;
         assert!(view.sync(&ctx, &panel.wants()).is_err(), "out-of-range values are refused, not drawn");
         assert_eq!(view.renderer_a().ssr().max_steps, SsrSettings::default().max_steps);
