@@ -13,8 +13,6 @@
 struct DebugParams {
     // Clip to view, for depth linearisation and position reconstruction.
     inv_proj: mat4x4<f32>,
-    // View to world, to show normals in world space (up = green).
-    inv_view: mat4x4<f32>,
     // One of the generated VIEW_* constants.
     mode: u32,
     // Fetch count at the top of the heat scale (linear steps + refinement steps).

@@ -72,7 +72,7 @@ fn names_round_trip_and_uniform_matches_wgsl() {
         assert!(!v.description().is_empty());
     }
     assert_eq!(DebugView::from_name("nope"), None);
-    assert_eq!(std::mem::size_of::<DebugViewUniform>(), 2 * 64 + 32);
+    assert_eq!(std::mem::size_of::<DebugViewUniform>(), 64 + 32);
     let ssr = SsrSettings { max_steps: 50, step_size: 0.2, refine_steps: 6, ..Default::default() };
     let u = DebugViewUniform::new(&DebugViewFrame {
         view: DebugView::FetchHeat,

@@ -111,8 +111,6 @@ impl DebugView {
 pub struct DebugViewUniform {
     /// Clip to view.
     pub inv_proj: [[f32; 4]; 4],
-    /// View to world.
-    pub inv_view: [[f32; 4]; 4],
     /// Index of the view in [`DebugView::ALL`].
     pub mode: u32,
     /// Fetch count at the top of the heat scale.
@@ -137,7 +135,6 @@ impl DebugViewUniform {
         let refine = if ssr.refine { ssr.refine_steps } else { 0 };
         Self {
             inv_proj: frame.camera.projection(w / h).inverse().to_cols_array_2d(),
-            inv_view: frame.camera.view().inverse().to_cols_array_2d(),
             mode: frame.view.code(),
             max_fetches: (ssr.max_steps + refine) as f32,
             max_distance: ssr.max_steps as f32 * ssr.step_size,
