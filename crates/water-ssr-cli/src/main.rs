@@ -1,6 +1,7 @@
 //! `water-ssr`: render the SSR water scene to PNG, compare with the reference, benchmark.
 
 mod args;
+mod bench;
 mod compare;
 mod output;
 mod render;
@@ -29,6 +30,8 @@ enum Command {
     View(view::ViewArgs),
     /// Render cases with SSR and with the CPU ray-traced reference, and measure the error.
     Compare(compare::CompareArgs),
+    /// Time every method's frame and passes on this GPU, per resolution (table and JSON).
+    Bench(bench::BenchArgs),
     /// Scene files: print the default scene as a starting point.
     Scene(scene_cmd::SceneCmdArgs),
 }
@@ -48,6 +51,7 @@ fn main() -> ExitCode {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::View(a)) => view::run(a),
         Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Scene(a)) => scene_cmd::run(a),
         None => view::run(view::ViewArgs::default()),
     };

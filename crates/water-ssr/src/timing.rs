@@ -5,6 +5,9 @@
 pub struct PassTimings {
     /// `(pass name, milliseconds)` in recording order.
     pub passes: Vec<(&'static str, f64)>,
+    /// From the start of the first pass to the end of the last, milliseconds: the frame on
+    /// the GPU, gaps between passes included.
+    pub span_ms: f64,
 }
 
 impl PassTimings {
@@ -82,6 +85,8 @@ impl GpuTimer {
             .enumerate()
             .map(|(i, &name)| (name, ticks[2 * i + 1].saturating_sub(ticks[2 * i]) as f64 * self.period_ns * 1e-6))
             .collect();
-        Some(PassTimings { passes })
+        let first = ticks.iter().step_by(2).copied().min().unwrap_or(0);
+        let last = ticks.iter().skip(1).step_by(2).copied().max().unwrap_or(0);
+        Some(PassTimings { passes, span_ms: last.saturating_sub(first) as f64 * self.period_ns * 1e-6 })
     }
 }

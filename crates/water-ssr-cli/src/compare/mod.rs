@@ -185,7 +185,7 @@ fn judge(ctx: &GpuContext, job: &Job<'_>, user_ssr: &SsrSettings, heat_map_path:
 }
 
 /// Mean and 99th percentile of the depth fetches (`aux.b`) over visible water (`aux.r`).
-fn fetch_stats(aux: &Image<f32>) -> (f64, f64) {
+pub(crate) fn fetch_stats(aux: &Image<f32>) -> (f64, f64) {
     let mut fetches: Vec<f64> = aux.data.chunks_exact(4).filter(|p| p[0] > 0.5).map(|p| f64::from(p[2])).collect();
     if fetches.is_empty() {
         return (0.0, 0.0);

@@ -1,0 +1,88 @@
+//! `water-ssr bench` end to end, small: every field of the JSON exists, is finite and is
+//! positive (or, for a pass, not negative), the passes fit inside the frame they are part
+//! of, and the trace ratios are against the linear march of the same run.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn bench(args: &[&str]) -> std::process::Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));
+    water_ssr_test_support::child::run_clean(&format!("bench {}", args.join(" ")), cmd.arg("bench").args(args))
+}
+
+fn stats_ok(what: &str, s: &Value, positive: bool) {
+    for key in ["mean", "median", "mode", "p99", "min", "max", "stddev"] {
+        let v = s[key].as_f64().unwrap_or_else(|| panic!("{what}: `{key}` missing in {s}"));
+        assert!(v.is_finite() && v >= 0.0, "{what}: {key} = {v}");
+        if positive && key != "stddev" {
+            assert!(v > 0.0, "{what}: {key} = {v} must be positive");
+        }
+    }
+    let (min, max) = (s["min"].as_f64().unwrap(), s["max"].as_f64().unwrap());
+    for key in ["mean", "median", "mode", "p99"] {
+        let v = s[key].as_f64().unwrap();
+        assert!(min <= v + 1e-9 && v <= max + 1e-9, "{what}: {key} {v} outside [{min}, {max}]");
+    }
+}
+
+#[test]
+fn bench_smoke_every_method_at_160x90() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_bench");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("bench.json");
+    let out =
+        bench(&["--frames", "3", "--warmup", "1", "--width", "160", "--height", "90", "--method", "all", "--json", json.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("| hiz | 160x90 |") && stdout.contains("| linear | 160x90 |"), "the table: {stdout}");
+
+    let report: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert!(report["adapter"].as_str().is_some_and(|s| !s.is_empty()) && report["backend"].is_string(), "{report}");
+    let runs = report["runs"].as_array().unwrap();
+    let methods: Vec<&str> = runs.iter().map(|r| r["method"].as_str().unwrap()).collect();
+    assert_eq!(methods, ["linear", "dda", "hiz"]);
+    let timestamps = report["source"] == "timestamps";
+    for r in runs {
+        let m = r["method"].as_str().unwrap();
+        assert_eq!((r["width"].as_u64(), r["height"].as_u64(), r["trace_res"].as_str()), (Some(160), Some(90), Some("full")));
+        assert_eq!(r["default"].as_bool(), Some(m == "hiz"), "the default run is Hi-Z's: {r}");
+        stats_ok(&format!("{m} frame"), &r["frame"], true);
+        for key in ["fetches_mean", "fetches_p99"] {
+            let v = r[key].as_f64().unwrap();
+            assert!(v.is_finite() && v > 0.0, "{m}: {key} = {v}");
+        }
+        if !timestamps {
+            continue;
+        }
+        let passes = r["passes"].as_object().unwrap();
+        assert!(passes.keys().any(|k| k.contains("trace")), "a trace pass: {passes:?}");
+        let mut sum = 0.0;
+        for (name, s) in passes {
+            // The pyramid pass is empty unless the method is Hi-Z: it may take no time.
+            stats_ok(&format!("{m} {name}"), s, name != "pyramid");
+            sum += s["mean"].as_f64().unwrap();
+        }
+        let frame = r["frame"]["mean"].as_f64().unwrap();
+        assert!(sum <= frame * (1.0 + 1e-9), "{m}: the passes ({sum:.3} ms) add up to more than the frame ({frame:.3} ms)");
+        let ratio = r["trace_vs_linear"].as_f64().unwrap();
+        assert!(ratio.is_finite() && ratio > 0.0, "{m}: trace_vs_linear {ratio}");
+        if m == "linear" {
+            assert!((ratio - 1.0).abs() < 1e-12, "linear against itself: {ratio}");
+        }
+    }
+}
+
+#[test]
+fn bad_sizes_and_methods_are_usage_errors() {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));
+    let out = cmd.args(["bench", "--resolutions", "640x360,12x"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--resolutions") && stderr.contains("`12x`"), "{stderr}");
+    let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--method", "ray"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`ray`"));
+}
