@@ -56,9 +56,9 @@ pub struct ViewArgs {
     /// hit-distance, depth, normals.
     #[arg(long, default_value = "final", value_parser = parse_debug_view)]
     pub debug_view: DebugView,
-    /// Start in split-screen A/B mode; B is A with this change: no-refine (the default),
-    /// no-ssr or same.
-    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "no-refine")]
+    /// Start in split-screen A/B mode; B is A with this change: seed (the linear march
+    /// without hit validation, the default), no-refine, no-ssr or same.
+    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "seed")]
     pub split: Option<SplitPreset>,
     /// Present without waiting for vertical sync (V toggles it).
     #[arg(long)]
@@ -102,7 +102,9 @@ impl Default for ViewArgs {
 /// What side B of the split screen changes relative to side A.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SplitPreset {
-    /// A without the binary-search refinement (the seed's Fig. 5).
+    /// The seed's method: the linear march without hit validation (A's other settings).
+    Seed,
+    /// A without the binary-search refinement (the seed's Fig. 5; the linear march only).
     NoRefine,
     /// A with SSR off: sky reflections only.
     NoSsr,
@@ -114,6 +116,11 @@ impl SplitPreset {
     /// B's settings for A's `ssr`.
     pub fn apply(self, ssr: &water_ssr::SsrSettings) -> water_ssr::SsrSettings {
         match self {
+            SplitPreset::Seed => water_ssr::SsrSettings {
+                method: water_ssr::TraceMethod::Linear,
+                validation: water_ssr::HitValidation::off(),
+                ..ssr.clone()
+            },
             SplitPreset::NoRefine => water_ssr::SsrSettings { refine: false, ..ssr.clone() },
             SplitPreset::NoSsr => water_ssr::SsrSettings { enabled: false, ..ssr.clone() },
             SplitPreset::Same => ssr.clone(),
@@ -200,7 +207,8 @@ mod tests {
     #[test]
     fn options_parse_and_bad_ones_are_refused() {
         let a = parse(&["--split", "--debug-view", "hit-mask", "--frames", "3", "--screenshot", "x.png"]).unwrap();
-        assert_eq!((a.split, a.debug_view, a.frames), (Some(SplitPreset::NoRefine), DebugView::HitMask, Some(3)));
+        assert_eq!((a.split, a.debug_view, a.frames), (Some(SplitPreset::Seed), DebugView::HitMask, Some(3)));
+        assert_eq!(parse(&["--split", "no-refine"]).unwrap().split, Some(SplitPreset::NoRefine));
         assert_eq!(parse(&["--split", "no-ssr"]).unwrap().split, Some(SplitPreset::NoSsr));
         assert!(parse(&["--screenshot", "x.png"]).is_err(), "--screenshot needs --frames");
         let err = parse(&["--debug-view", "nope"]).err().unwrap().to_string();
@@ -216,6 +224,7 @@ mod tests {
         assert_eq!(SplitPreset::NoRefine.apply(&a), water_ssr::SsrSettings { refine: false, ..a.clone() });
         assert_eq!(SplitPreset::NoSsr.apply(&a), water_ssr::SsrSettings { enabled: false, ..a.clone() });
         assert_eq!(SplitPreset::Same.apply(&a), a);
+        assert_eq!(SplitPreset::Seed.apply(&a), water_ssr::SsrSettings::seed());
     }
 
     #[test]

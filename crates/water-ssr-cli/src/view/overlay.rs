@@ -3,7 +3,7 @@
 
 use egui::{Align2, Color32, FontId, Id, Order, Pos2, Rect, Sense, Stroke, Vec2};
 use water_ssr::passes::debug_view::DebugView;
-use water_ssr::SsrSettings;
+use water_ssr::{HitValidation, SsrSettings, TraceMethod};
 
 use super::keys::{OTHER_CONTROLS, SHORTCUTS};
 use super::panel::PanelState;
@@ -52,8 +52,19 @@ pub fn describe(s: &SsrSettings) -> String {
     if !s.enabled {
         return "SSR off".into();
     }
-    let refine = if s.refine { format!("+ {} binary-search steps", s.refine_steps) } else { "no binary search".into() };
-    format!("{} steps of {} m {refine}", s.max_steps, s.step_size)
+    let trace = match s.method {
+        TraceMethod::Linear => {
+            let refine = if s.refine { format!("+ {} binary-search steps", s.refine_steps) } else { "no binary search".into() };
+            format!("linear, {} steps of {} m {refine}", s.max_steps, s.step_size)
+        }
+        TraceMethod::Dda => format!("dda, stride {} px, thickness {} m", s.stride, s.thickness),
+        TraceMethod::HiZ => format!("hiz, thickness {} m", s.thickness),
+    };
+    if s.validation == HitValidation::off() {
+        trace + ", no validation"
+    } else {
+        trace
+    }
 }
 
 /// The A/B divider and the side labels. The viewer drags the divider itself, from window
@@ -116,10 +127,13 @@ mod tests {
 
     #[test]
     fn sides_are_described_by_what_differs() {
-        let a = SsrSettings::default();
+        let a = SsrSettings { method: TraceMethod::Linear, ..SsrSettings::default() };
         assert_eq!(describe(&SsrSettings { enabled: false, ..a.clone() }), "SSR off");
         assert!(describe(&SsrSettings { refine: false, ..a.clone() }).contains("no binary search"));
-        assert!(describe(&a).contains("+ 8 binary-search steps"));
+        assert!(describe(&a).starts_with("linear") && describe(&a).contains("+ 8 binary-search steps"));
+        assert_eq!(describe(&SsrSettings::default()), "hiz, thickness 0.8 m");
+        assert!(describe(&SsrSettings::seed()).ends_with(", no validation"));
+        assert!(describe(&SsrSettings { method: TraceMethod::Dda, ..a }).starts_with("dda, stride 2 px"));
     }
 
     #[test]

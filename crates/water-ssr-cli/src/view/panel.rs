@@ -108,7 +108,7 @@ impl PanelState {
     /// The panel for `scene`'s water and lighting, tracing with `ssr`.
     pub fn new(scene: &water_ssr::Scene, ssr: SsrSettings, fov: f32) -> Self {
         Self {
-            ssr_b: SplitPreset::NoRefine.apply(&ssr),
+            ssr_b: SplitPreset::Seed.apply(&ssr),
             ssr,
             water: scene.water.clone(),
             sun: scene.sun.clone(),
@@ -166,8 +166,8 @@ pub fn show(ui: &mut Ui, state: &mut PanelState, info: &PanelInfo<'_>) {
             section(ui, "Performance", true, |ui| performance(ui, state, info));
             section(ui, "View", true, |ui| view(ui, state, info));
             section(ui, "Screen-space reflections", true, |ui| {
-                ui.label("Method: view-space linear march + binary search (the seed's)");
                 ui.push_id("ssr_a", |ui| ssr_ui(ui, &mut state.ssr));
+                ui.small(state.ssr.method.description());
             });
             section(ui, "A/B split screen", true, |ui| split(ui, state));
             section(ui, "Animation", true, |ui| animation(ui, state));
@@ -243,9 +243,12 @@ fn split(ui: &mut Ui, state: &mut PanelState) {
     ui.add_enabled(state.split, Slider::new(&mut state.divider, 0.0..=1.0).text("divider"));
     ui.horizontal_wrapped(|ui| {
         ui.label("B =");
-        for (preset, label) in
-            [(SplitPreset::NoRefine, "A without binary search"), (SplitPreset::NoSsr, "A without SSR"), (SplitPreset::Same, "A")]
-        {
+        for (preset, label) in [
+            (SplitPreset::Seed, "the seed"),
+            (SplitPreset::NoRefine, "A without binary search"),
+            (SplitPreset::NoSsr, "A without SSR"),
+            (SplitPreset::Same, "A"),
+        ] {
             if ui.small_button(label).clicked() {
                 state.ssr_b = preset.apply(&state.ssr);
             }

@@ -250,8 +250,10 @@ mod tests {
             (ssr_flags::ENABLED, 0),
             "binary search was unticked in the panel"
         );
-        let ssr_b = SsrUniform::from(view.renderer_b().unwrap().ssr());
-        assert_eq!(ssr_b.flags & ssr_flags::REFINE, 0, "B starts as A without refinement");
+        let b = view.renderer_b().unwrap().ssr();
+        assert_eq!((b.method, b.validation), (water_ssr::TraceMethod::Linear, water_ssr::HitValidation::off()), "B starts as the seed");
+        let validation = ssr_flags::REJECT_OFFSCREEN | ssr_flags::REJECT_BACKGROUND | ssr_flags::REJECT_BACKFACES | ssr_flags::CONFIDENCE;
+        assert_eq!(SsrUniform::from(b).flags & validation, 0, "the seed's uniform has no validation step");
         let water = WaterUniform::new(&view.renderer_a().scene().water, 0.0);
         assert_eq!(water.wave_count as usize, panel.water.waves.len());
         assert_eq!(water.wave_count, 5, "a wave was added in the panel");
