@@ -103,12 +103,15 @@ fn compare_on_calm_and_top_down() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The seed's Fig. 7: from above, the linear march's false hits; validation removes them.
-    assert!(number(row("top-down", "linear"), "false_hit_rate") > 0.3, "the seed's top-down false hits must show");
+    let seed_false = number(row("top-down", "linear"), "false_hit_rate");
+    assert!(seed_false >= 0.464 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // Hi-Z's fetches against the seed's march, at the seed's defaults.
     let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));
     let ratio = |key: &str| number(hiz, key) / number(linear, key);
     eprintln!("hiz/linear fetches: mean {:.3}, p99 {:.3}", ratio("fetches_mean"), ratio("fetches_p99"));
-    assert!(ratio("fetches_mean") <= 0.25 && ratio("fetches_p99") <= 0.5, "Hi-Z must fetch far less than the linear march");
+    // The issue asks for at most 0.25x (mean) and 0.5x (p99); measured here 0.077x and 0.17x,
+    // held to those plus a small margin.
+    assert!(ratio("fetches_mean") <= 0.10 && ratio("fetches_p99") <= 0.20, "Hi-Z must fetch far less than the linear march");
 }
 
 #[test]

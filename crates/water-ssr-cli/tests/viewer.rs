@@ -345,10 +345,7 @@ fn resize_storm_ends_at_the_window_size_with_the_fresh_image_and_no_leaks() {
     for kind in ["textures", "buffers", "texture_views", "bind_groups"] {
         assert!(first[kind].as_u64().unwrap() > 0, "{kind} are counted: {s}");
         assert_eq!(last[kind], first[kind], "live {kind} grew over the storm: {s}");
-        // The depth pyramid has one bind group per level, and the level count follows the
-        // window's larger side: a size of up to 16x the start's has at most 4 more levels.
-        let extra = if kind == "bind_groups" { 4 } else { 0 };
-        assert!(max[kind].as_u64() <= Some(first[kind].as_u64().unwrap() + extra), "live {kind} peaked above the start: {s}");
+        assert_eq!(max[kind], first[kind], "live {kind} peaked above the start: {s}");
     }
 }
 

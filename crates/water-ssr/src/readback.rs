@@ -75,15 +75,6 @@ pub fn read_r32f(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Tex
     Ok(ScalarImage { width: raw.width, height: raw.height, data: bytemuck::pod_collect_to_vec(&raw.data) })
 }
 
-/// Reads an `Rgba32Float` texture.
-pub fn read_rgba32f(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Image<f32>, ReadbackError> {
-    if texture.format() != wgpu::TextureFormat::Rgba32Float {
-        return Err(ReadbackError::UnsupportedFormat(texture.format()));
-    }
-    let raw = read_raw(device, queue, texture, 16)?;
-    Ok(Image { width: raw.width, height: raw.height, data: bytemuck::pod_collect_to_vec(&raw.data) })
-}
-
 fn read_raw(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture, texel: u32) -> Result<Image<u8>, ReadbackError> {
     read_level(device, queue, texture, texel, 0, wgpu::TextureAspect::All)
 }

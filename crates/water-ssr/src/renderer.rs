@@ -61,17 +61,16 @@ impl FramePass {
     }
 }
 
-/// Names of the timed passes, in recording order.
-pub const PASS_NAMES: [&str; 8] = [
-    FramePass::Boat.name(),
-    FramePass::Clip.name(),
-    FramePass::Sky.name(),
-    FramePass::WaterSurface.name(),
-    FramePass::Pyramid.name(),
-    FramePass::Trace.name(),
-    FramePass::WaterShade.name(),
-    FramePass::Overlay.name(),
-];
+/// Names of the timed passes, in recording order ([`FramePass::name`] of [`FramePass::ALL`]).
+pub const PASS_NAMES: [&str; FramePass::ALL.len()] = {
+    let mut names = [""; FramePass::ALL.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = FramePass::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 /// How a [`Renderer`] is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -25,23 +25,21 @@ impl Target {
     /// A sampled, copyable render target; `label` names it in validation messages.
     pub fn new(device: &wgpu::Device, label: &str, size: (u32, u32), format: wgpu::TextureFormat) -> Self {
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
-        Self::with_mips(device, label, size, format, usage, 1)
+        Self::with_usage(device, label, size, format, usage)
     }
 
-    /// A texture of `usage` with `mips` levels (at most the full chain of `size`); its view
-    /// covers them all.
-    pub fn with_mips(
+    /// A texture of `usage` (storage, say, instead of a render target).
+    pub fn with_usage(
         device: &wgpu::Device,
         label: &str,
         size: (u32, u32),
         format: wgpu::TextureFormat,
         usage: wgpu::TextureUsages,
-        mips: u32,
     ) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
             size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
-            mip_level_count: mips,
+            mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,

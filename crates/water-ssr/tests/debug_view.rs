@@ -118,12 +118,12 @@ fn final_view_is_the_renderer_output_and_the_others_differ_where_they_should() {
     assert!(water.iter().filter(|&&w| w).count() > n / 4, "the default view shows water");
     for (k, view) in DebugView::ALL.iter().enumerate().skip(1) {
         // Water-only quantities replace the water; the geometric views replace everything
-        // drawn. Half of those pixels must change: a view that shows the final image, or
-        // only tints it, fails.
+        // drawn. Measured: every one of those pixels changes, in every view; 95% must, so
+        // that a view showing the final image, or only tinting it, fails.
         let region = if view.needs_debug_outputs() { &water } else { &drawn };
         let share = differing_share(&v.srgb[k], &v.color, region);
         eprintln!("{view:?}: {:.0}% of its pixels differ from the final image", 100.0 * share);
-        assert!(share >= 0.5, "{view:?} differs from the final image at only {:.0}% of the pixels it shows", 100.0 * share);
+        assert!(share >= 0.95, "{view:?} differs from the final image at only {:.0}% of the pixels it shows", 100.0 * share);
     }
 }
 

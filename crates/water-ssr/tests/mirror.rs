@@ -145,8 +145,9 @@ fn a_boat_40_m_away_reflects_with_hiz_and_not_with_the_linear_march() {
     assert!(mirror_hits > 300, "the mirror image must be large enough to judge: {mirror_hits} px");
     assert!(hiz.iou >= 0.9, "Hi-Z must reflect the far boat: IoU {:.3}", hiz.iou);
     // The linear march reaches 12.8 m along the ray: only the hull's waterline, reflected by
-    // water right beside it, shows (measured IoU 0.27).
-    assert!(linear.iou < 0.5, "the linear march must not reach the far boat: IoU {:.3}", linear.iou);
+    // water right beside it, shows (measured IoU 0.27; 0.08 above it is still far from a
+    // reflection).
+    assert!(linear.iou < 0.35, "the linear march must not reach the far boat: IoU {:.3}", linear.iou);
     common::assert_clean(&ctx);
 }
 

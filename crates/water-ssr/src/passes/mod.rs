@@ -66,17 +66,18 @@ pub(crate) fn storage_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::
     }
 }
 
-/// A compute pipeline whose only bind group is `layout`.
+/// A compute pipeline over bind groups `layouts` (group 0 first).
 pub(crate) fn compute_pipeline(
     device: &wgpu::Device,
     label: &str,
-    layout: &wgpu::BindGroupLayout,
+    layouts: &[&wgpu::BindGroupLayout],
     module: &wgpu::ShaderModule,
     entry: &str,
 ) -> wgpu::ComputePipeline {
+    let bind_group_layouts: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().copied().map(Some).collect();
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(label),
-        bind_group_layouts: &[Some(layout)],
+        bind_group_layouts: &bind_group_layouts,
         immediate_size: 0,
     });
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {

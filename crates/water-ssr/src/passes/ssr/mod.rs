@@ -6,8 +6,7 @@ pub mod pyramid;
 
 use pyramid::{DepthPyramid, DepthPyramidPass};
 
-use crate::camera::Camera;
-use crate::passes::{storage_entry, texel_view, texture_entry_for, uniform_buffer, uniform_entry};
+use crate::passes::{compute_pipeline, storage_entry, texel_view, texture_entry_for, uniform_buffer, uniform_entry};
 use crate::settings::{SsrSettings, TraceMethod};
 use crate::targets::Target;
 use crate::uniforms::{CameraUniform, SsrUniform};
@@ -110,17 +109,12 @@ impl SsrPass {
                 storage_entry(6, FETCH_FORMAT),
             ],
         });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("SsrPass::pipeline_layout"),
-            bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
-            immediate_size: 0,
-        });
         let pipeline = |method: TraceMethod| {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(&format!("SsrPass::shader_{method}")),
                 source: wgpu::ShaderSource::Wgsl(crate::shaders::ssr_trace_module(method).into()),
             });
-            compute_pipeline_with_layout(device, &format!("SsrPass::pipeline_{method}"), &layout, &module)
+            compute_pipeline(device, &format!("SsrPass::pipeline_{method}"), &[&uniform_layout, &input_layout], &module, "trace_main")
         };
         let pipelines =
             TracePipelines { linear: pipeline(TraceMethod::Linear), dda: pipeline(TraceMethod::Dda), hiz: pipeline(TraceMethod::HiZ) };
@@ -142,8 +136,8 @@ impl SsrPass {
     /// inputs are recreated.
     pub fn targets(&self, device: &wgpu::Device, inputs: &SsrInputs<'_>, size: (u32, u32)) -> SsrTargets {
         let usage = wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
-        let hit = Target::with_mips(device, "SsrTargets::hit", size, HIT_FORMAT, usage, 1);
-        let fetches = Target::with_mips(device, "SsrTargets::fetches", size, FETCH_FORMAT, usage, 1);
+        let hit = Target::with_usage(device, "SsrTargets::hit", size, HIT_FORMAT, usage);
+        let fetches = Target::with_usage(device, "SsrTargets::fetches", size, FETCH_FORMAT, usage);
         let pyramid = self.pyramid.pyramid(device, inputs.scene_depth, size).expect("sizes are checked against the device limits");
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::uniform_group"),
@@ -171,10 +165,10 @@ impl SsrPass {
         SsrTargets { hit, fetches, pyramid, size, uniform_group, group }
     }
 
-    /// Uploads this frame's camera and settings (validated by the caller).
-    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &Camera, targets: &SsrTargets, settings: &SsrSettings) {
-        let (w, h) = targets.size;
-        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&CameraUniform::new(camera, w, h)));
+    /// Uploads this frame's camera (for the targets' size) and settings (validated by the
+    /// caller).
+    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &CameraUniform, targets: &SsrTargets, settings: &SsrSettings) {
+        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
         let uniform = SsrUniform { pyramid_levels: targets.pyramid.levels(), ..SsrUniform::from(settings) };
         queue.write_buffer(&self.settings, 0, bytemuck::bytes_of(&uniform));
         self.method = settings.method;
@@ -200,20 +194,4 @@ impl SsrPass {
         pass.set_bind_group(1, &targets.group, &[]);
         pass.dispatch_workgroups(targets.size.0.div_ceil(WORKGROUP), targets.size.1.div_ceil(WORKGROUP), 1);
     }
-}
-
-fn compute_pipeline_with_layout(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-) -> wgpu::ComputePipeline {
-    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
-        module,
-        entry_point: Some("trace_main"),
-        compilation_options: Default::default(),
-        cache: None,
-    })
 }

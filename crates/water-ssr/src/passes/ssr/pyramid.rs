@@ -126,7 +126,7 @@ impl DepthPyramidPass {
             label: Some("DepthPyramidPass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::pyramid_module().into()),
         });
-        let pipeline = |label: &str, entry: &str| crate::passes::compute_pipeline(device, label, &layout, &module, entry);
+        let pipeline = |label: &str, entry: &str| crate::passes::compute_pipeline(device, label, &[&layout], &module, entry);
         Self {
             copy_pipeline: pipeline("DepthPyramidPass::copy_pipeline", "copy_level0"),
             reduce_pipeline: pipeline("DepthPyramidPass::reduce_pipeline", "reduce"),

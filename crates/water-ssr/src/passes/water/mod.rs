@@ -146,7 +146,7 @@ impl WaterPass {
         let camera = CameraUniform::new(frame.camera, frame.size.0, frame.size.1);
         let water = WaterUniform::new(frame.water, frame.time);
         self.surface.prepare(queue, &camera, &water);
-        self.ssr.prepare(queue, frame.camera, &bindings.ssr, frame.ssr);
+        self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr);
         self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water);
     }
 
