@@ -15,7 +15,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use water_ssr::scene::BoatMaterial;
-use water_ssr::{Camera, HitValidation, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod, WaterSettings, Wave};
+use water_ssr::{
+    Camera, HitValidation, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind,
+    WaterSettings, Wave,
+};
 
 use crate::error::{SceneFileError, SceneFileErrorKind};
 use crate::place::UpAxis;
@@ -109,9 +112,37 @@ struct WaterFile {
     reflectivity: Option<f64>,
     fresnel: Option<bool>,
     fresnel_f0: Option<f64>,
+    mesh: Option<MeshFile>,
+    cell_pixels: Option<f64>,
     grid_resolution: Option<u32>,
     extent: Option<f64>,
     waves: Option<Vec<WaveFile>>,
+}
+
+/// `water.mesh`: how the water is meshed.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum MeshFile {
+    Projected,
+    Fixed,
+}
+
+impl From<MeshFile> for WaterMeshKind {
+    fn from(m: MeshFile) -> Self {
+        match m {
+            MeshFile::Projected => WaterMeshKind::Projected,
+            MeshFile::Fixed => WaterMeshKind::Fixed,
+        }
+    }
+}
+
+impl From<WaterMeshKind> for MeshFile {
+    fn from(m: WaterMeshKind) -> Self {
+        match m {
+            WaterMeshKind::Projected => MeshFile::Projected,
+            WaterMeshKind::Fixed => MeshFile::Fixed,
+        }
+    }
 }
 
 #[derive(Debug, Default, Serialize, Deserialize)]
@@ -146,6 +177,7 @@ struct CameraFile {
 struct SsrFile {
     enabled: Option<bool>,
     method: Option<MethodFile>,
+    resolution: Option<ResolutionFile>,
     max_steps: Option<u32>,
     step_size: Option<f64>,
     bias: Option<f64>,
@@ -158,6 +190,32 @@ struct SsrFile {
     max_iterations: Option<u32>,
     hiz_start_steps: Option<u32>,
     validation: Option<bool>,
+}
+
+/// `ssr.resolution`: rays per pixel.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum ResolutionFile {
+    Full,
+    Half,
+}
+
+impl From<ResolutionFile> for TraceResolution {
+    fn from(r: ResolutionFile) -> Self {
+        match r {
+            ResolutionFile::Full => TraceResolution::Full,
+            ResolutionFile::Half => TraceResolution::Half,
+        }
+    }
+}
+
+impl From<TraceResolution> for ResolutionFile {
+    fn from(r: TraceResolution) -> Self {
+        match r {
+            TraceResolution::Full => ResolutionFile::Full,
+            TraceResolution::Half => ResolutionFile::Half,
+        }
+    }
 }
 
 /// `ssr.method`: the tracing method's name.
@@ -362,6 +420,8 @@ impl Table<WaterSettings> for WaterFile {
             reflectivity: pick(self.reflectivity, d.reflectivity),
             fresnel: self.fresnel.unwrap_or(d.fresnel),
             fresnel_f0: pick(self.fresnel_f0, d.fresnel_f0),
+            mesh: self.mesh.map_or(d.mesh, WaterMeshKind::from),
+            cell_pixels: pick(self.cell_pixels, d.cell_pixels),
             grid_resolution: self.grid_resolution.unwrap_or(d.grid_resolution),
             extent: pick(self.extent, d.extent),
         }
@@ -376,6 +436,8 @@ impl Table<WaterSettings> for WaterFile {
             reflectivity: exact(s.reflectivity),
             fresnel: Some(s.fresnel),
             fresnel_f0: exact(s.fresnel_f0),
+            mesh: Some(s.mesh.into()),
+            cell_pixels: exact(s.cell_pixels),
             grid_resolution: Some(s.grid_resolution),
             extent: exact(s.extent),
             waves: Some(s.waves.iter().map(WaveFile::stating).collect()),
@@ -454,6 +516,7 @@ impl Table<SsrSettings> for SsrFile {
             refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
             refine_bias: pick(self.refine_bias, d.refine_bias),
             method: self.method.map_or(d.method, TraceMethod::from),
+            resolution: self.resolution.map_or(d.resolution, TraceResolution::from),
             thickness: pick(self.thickness, d.thickness),
             stride: self.stride.unwrap_or(d.stride),
             jitter: pick(self.jitter, d.jitter),
@@ -476,6 +539,7 @@ impl Table<SsrSettings> for SsrFile {
             refine_steps: Some(r.refine_steps),
             refine_bias: exact(r.refine_bias),
             method: Some(r.method.into()),
+            resolution: Some(r.resolution.into()),
             thickness: exact(r.thickness),
             stride: Some(r.stride),
             jitter: exact(r.jitter),
@@ -553,8 +617,10 @@ const COMMENTS: &[(&str, &str)] = &[
     ("water.reflectivity", "weight of the reflection (SSR hit or sky), 0..1"),
     ("water.fresnel", "weight the reflection by Schlick's Fresnel term instead of reflectivity"),
     ("water.fresnel_f0", "Fresnel reflectance at normal incidence, 0..1 (water: 0.02)"),
-    ("water.grid_resolution", "grid cells per side, 8..2048"),
-    ("water.extent", "half the side of the water grid, metres, 1..100000"),
+    ("water.mesh", "\"projected\" (a grid per view, the default) or \"fixed\" (the world-space grid)"),
+    ("water.cell_pixels", "projected mesh: cell side on screen, pixels, 2..64"),
+    ("water.grid_resolution", "fixed mesh: grid cells per side, 8..2048"),
+    ("water.extent", "how far the water reaches (fixed: half the grid's side), metres, 1..100000"),
     ("water.waves.amplitude", "crest height, metres, 0..10"),
     ("water.waves.wavelength", "crest to crest, metres, (0, 10000]"),
     ("water.waves.direction_deg", "travel direction, degrees, any finite value"),
@@ -569,6 +635,7 @@ const COMMENTS: &[(&str, &str)] = &[
     ("camera.far", "far clip distance, metres, > near"),
     ("ssr.enabled", "trace screen-space reflections (false: sky only)"),
     ("ssr.method", "tracing method: \"linear\" (the seed), \"dda\" or \"hiz\""),
+    ("ssr.resolution", "rays per pixel: \"full\", or \"half\" (one per 2x2 pixels, upsampled)"),
     ("ssr.max_steps", "linear march steps, 1..4096"),
     ("ssr.step_size", "march step, view-space metres, (0, 100]"),
     ("ssr.bias", "hit threshold, metres, (0, 100]"),

@@ -78,14 +78,15 @@ fn perturb(line: &str) -> String {
     let new = match value {
         "true" => "false".to_owned(),
         "false" => "true".to_owned(),
-        // The one string key, ssr.method: another method.
-        v if v.starts_with('"') => {
-            if v == "\"linear\"" {
-                "\"dda\"".to_owned()
-            } else {
-                "\"linear\"".to_owned()
-            }
-        }
+        // The string keys: another value of the same key.
+        v if v.starts_with('"') => match v.trim_matches('"') {
+            "linear" => "\"dda\"".to_owned(),
+            "projected" => "\"fixed\"".to_owned(),
+            "fixed" => "\"projected\"".to_owned(),
+            "full" => "\"half\"".to_owned(),
+            "half" => "\"full\"".to_owned(),
+            _ => "\"linear\"".to_owned(),
+        },
         v if v.starts_with('[') => format!("[{}]", v.trim_matches(['[', ']']).split(',').map(num).collect::<Vec<_>>().join(", ")),
         v => num(v),
     };

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use glam::Vec3;
-use water_ssr::{Camera, HitValidation, SsrSettings, TraceMethod};
+use water_ssr::{Camera, HitValidation, SsrSettings, TraceMethod, TraceResolution};
 
 /// Parses `x,y,z`.
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -48,6 +48,11 @@ pub fn parse_method(s: &str) -> Result<TraceMethod, String> {
     })
 }
 
+/// Parses a trace resolution name.
+pub fn parse_resolution(s: &str) -> Result<TraceResolution, String> {
+    TraceResolution::from_name(s).ok_or_else(|| format!("unknown trace resolution `{s}`; known: full, half"))
+}
+
 /// SSR tracing options; unset ones keep the defaults.
 #[derive(Args, Debug, Clone)]
 pub struct SsrArgs {
@@ -55,6 +60,10 @@ pub struct SsrArgs {
     /// (min-depth pyramid) [default: hiz].
     #[arg(long, value_parser = parse_method, value_name = "linear|dda|hiz")]
     pub method: Option<TraceMethod>,
+    /// Rays per pixel: full, or half (one per 2x2 pixels, then a depth- and normal-aware
+    /// upsample) [default: full].
+    #[arg(long, value_parser = parse_resolution, value_name = "full|half")]
+    pub trace_res: Option<TraceResolution>,
     /// dda/hiz: assumed surface thickness in metres [default: 0.8].
     #[arg(long, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
@@ -98,6 +107,7 @@ impl SsrArgs {
     pub fn apply(&self, d: SsrSettings) -> Result<SsrSettings, water_ssr::SettingsError> {
         let s = SsrSettings {
             method: self.method.unwrap_or(d.method),
+            resolution: self.trace_res.unwrap_or(d.resolution),
             thickness: self.thickness.unwrap_or(d.thickness),
             stride: self.stride.unwrap_or(d.stride),
             jitter: self.jitter.unwrap_or(d.jitter),

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
-use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, SsrSettings, TraceMethod, OFFSCREEN_FORMAT};
+use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, SsrSettings, TraceMethod, TraceResolution, OFFSCREEN_FORMAT};
 
 use crate::args::{CameraArgs, SsrArgs};
 use crate::output::{check_writable, write_file};
@@ -31,6 +31,9 @@ pub struct BenchArgs {
     /// dda, hiz).
     #[arg(long, default_value = "all", value_name = "all|linear|dda|hiz")]
     pub method: String,
+    /// Trace resolutions to time: full, half (one ray per 2x2 pixels, upsampled) or all.
+    #[arg(long, default_value = "full", value_name = "full|half|all")]
+    pub trace_res: String,
     /// Timed frames per method and size; the waves move 1/60 s a frame.
     #[arg(long, default_value_t = 60)]
     pub frames: u32,
@@ -101,7 +104,7 @@ pub struct Run {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// Trace resolution (only `full` exists yet).
+    /// Trace resolution: `full` or `half`.
     pub trace_res: &'static str,
     /// Whether this run used the default settings (the default method, no SSR flags).
     pub default: bool,
@@ -136,6 +139,7 @@ pub struct Report {
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let sizes = parse_sizes(&a)?;
     let methods = parse_methods(&a.method)?;
+    let resolutions = parse_trace_res(&a.trace_res)?;
     if a.frames == 0 {
         return Err(UsageError("--frames must be at least 1".into()).into());
     }
@@ -153,18 +157,21 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if source == "wall" {
         eprintln!("this adapter has no timestamp queries: frame times are CPU wall time from submit to finish, and no pass times");
     }
-    let total = sizes.len() * methods.len();
+    let total = sizes.len() * methods.len() * resolutions.len();
     let progress = indicatif::ProgressBar::new((total as u64) * u64::from(a.warmup + a.frames + 1));
     progress.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {msg}").expect("a valid template"));
     let mut runs = Vec::with_capacity(total);
     for &size in &sizes {
         for &method in &methods {
-            progress.set_message(format!("{method} {}x{}", size.0, size.1));
-            let settings = SsrSettings { method, ..ssr.clone() };
-            let job = Job { ctx: &ctx, scene: &scene, camera, ssr: &settings, size, frames: a.frames, warmup: a.warmup };
-            let mut run = time_one(&job, &progress).with_context(|| format!("{method} at {}x{}", size.0, size.1))?;
-            run.default = is_default && method == TraceMethod::default();
-            runs.push(run);
+            for &resolution in &resolutions {
+                let what = format!("{method} at {}x{}, {} resolution", size.0, size.1, resolution.name());
+                progress.set_message(what.clone());
+                let settings = SsrSettings { method, resolution, ..ssr.clone() };
+                let job = Job { ctx: &ctx, scene: &scene, camera, ssr: &settings, size, frames: a.frames, warmup: a.warmup };
+                let mut run = time_one(&job, &progress).with_context(|| what.clone())?;
+                run.default = is_default && method == TraceMethod::default() && resolution == TraceResolution::default();
+                runs.push(run);
+            }
         }
     }
     progress.finish_and_clear();
@@ -235,7 +242,7 @@ fn time_one(job: &Job<'_>, progress: &indicatif::ProgressBar) -> anyhow::Result<
         method: job.ssr.method.name(),
         width: job.size.0,
         height: job.size.1,
-        trace_res: "full",
+        trace_res: job.ssr.resolution.name(),
         default: false,
         frame: Stats::of(&frames),
         passes: passes.into_iter().map(|(name, v)| (name, Stats::of(&v))).collect(),
@@ -258,8 +265,12 @@ fn fetches(job: &Job<'_>) -> anyhow::Result<(f64, f64)> {
 /// Each run's mean trace time over the linear march's at the same size.
 fn fill_ratios(runs: &mut [Run]) {
     let trace = |r: &Run| r.passes.iter().find(|(name, _)| name.contains("trace")).map(|(_, s)| s.mean);
-    let linear: Vec<((u32, u32), f64)> =
-        runs.iter().filter(|r| r.method == TraceMethod::Linear.name()).filter_map(|r| Some(((r.width, r.height), trace(r)?))).collect();
+    // The full-resolution linear march is the baseline of every run at its size.
+    let linear: Vec<((u32, u32), f64)> = runs
+        .iter()
+        .filter(|r| r.method == TraceMethod::Linear.name() && r.trace_res == TraceResolution::Full.name())
+        .filter_map(|r| Some(((r.width, r.height), trace(r)?)))
+        .collect();
     for r in runs.iter_mut() {
         let base = linear.iter().find(|(size, _)| *size == (r.width, r.height)).map(|(_, ms)| *ms);
         r.trace_vs_linear = match (trace(r), base) {
@@ -273,8 +284,8 @@ fn fill_ratios(runs: &mut [Run]) {
 pub fn table(runs: &[Run]) -> String {
     use std::fmt::Write;
     let mut s = String::from(
-        "| method | size | frame mean | median | mode | p99 | min | max | stddev | trace mean | trace vs linear | fetches mean | fetches p99 |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| method | size | trace res | frame mean | median | mode | p99 | min | max | stddev | trace mean | trace vs linear | fetches mean | fetches p99 |\n\
+         |---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in runs {
         let f = &r.frame;
@@ -282,8 +293,20 @@ pub fn table(runs: &[Run]) -> String {
         let ratio = r.trace_vs_linear.map_or("-".to_owned(), |x| format!("{x:.2}x"));
         let _ = writeln!(
             s,
-            "| {} | {}x{} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {trace} | {ratio} | {:.1} | {:.0} |",
-            r.method, r.width, r.height, f.mean, f.median, f.mode, f.p99, f.min, f.max, f.stddev, r.fetches_mean, r.fetches_p99
+            "| {} | {}x{} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {trace} | {ratio} | {:.1} | {:.0} |",
+            r.method,
+            r.width,
+            r.height,
+            r.trace_res,
+            f.mean,
+            f.median,
+            f.mode,
+            f.p99,
+            f.min,
+            f.max,
+            f.stddev,
+            r.fetches_mean,
+            r.fetches_p99
         );
     }
     s += "\nms of GPU time per frame; passes: ";
@@ -310,6 +333,15 @@ fn parse_sizes(a: &BenchArgs) -> Result<Vec<(u32, u32)>, UsageError> {
             }
         })
         .collect()
+}
+
+fn parse_trace_res(spec: &str) -> Result<Vec<TraceResolution>, UsageError> {
+    match spec.trim() {
+        "all" => Ok(TraceResolution::ALL.to_vec()),
+        name => TraceResolution::from_name(name)
+            .map(|r| vec![r])
+            .ok_or_else(|| UsageError(format!("--trace-res: unknown `{name}`; known: full, half, all"))),
+    }
 }
 
 fn parse_methods(spec: &str) -> Result<Vec<TraceMethod>, UsageError> {

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use water_ssr::{Camera, Scene, SsrSettings};
+use water_ssr::{Camera, Scene, SsrSettings, WaterMeshKind};
 use water_ssr_assets::{load_model, load_scene_file, Limits, ModelOptions, SceneSpec, UpAxis};
 
 use crate::args::{CameraArgs, SsrArgs};
@@ -32,6 +32,21 @@ pub struct SceneArgs {
     /// The model's up axis [default: y, glTF's convention].
     #[arg(long, value_name = "y|z")]
     pub up: Option<UpAxis>,
+    /// Water mesh: projected (a grid per view, cells of --cell-pixels on screen) or fixed
+    /// (the world-space grid of the scene's water.grid_resolution) [default: projected].
+    #[arg(long, value_parser = parse_mesh, value_name = "projected|fixed")]
+    pub water_mesh: Option<WaterMeshKind>,
+    /// Projected water mesh: cell side on screen in pixels, 2..64 [default: 6].
+    #[arg(long, value_name = "PX", allow_negative_numbers = true)]
+    pub cell_pixels: Option<f32>,
+}
+
+/// Parses a water mesh name.
+fn parse_mesh(s: &str) -> Result<WaterMeshKind, String> {
+    WaterMeshKind::from_name(s).ok_or_else(|| {
+        let known: Vec<&str> = WaterMeshKind::ALL.iter().map(|m| m.name()).collect();
+        format!("unknown water mesh `{s}`; known: {}", known.join(", "))
+    })
 }
 
 /// A scene with the camera and SSR settings to render it with.
@@ -58,6 +73,9 @@ impl SceneArgs {
         if self.flat {
             scene.water = scene.water.flat();
         }
+        scene.water.mesh = self.water_mesh.unwrap_or(scene.water.mesh);
+        scene.water.cell_pixels = self.cell_pixels.unwrap_or(scene.water.cell_pixels);
+        scene.water.validate()?;
         Ok(ResolvedScene { scene, camera: camera.apply(spec.camera)?, ssr: ssr.apply(spec.ssr)? })
     }
 

@@ -28,27 +28,41 @@ fn stats_ok(what: &str, s: &Value, positive: bool) {
 }
 
 #[test]
-fn bench_smoke_every_method_at_160x90() {
+fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_bench");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let json = dir.join("bench.json");
-    let out =
-        bench(&["--frames", "3", "--warmup", "1", "--width", "160", "--height", "90", "--method", "all", "--json", json.to_str().unwrap()]);
+    let out = bench(&[
+        "--frames",
+        "3",
+        "--warmup",
+        "1",
+        "--width",
+        "160",
+        "--height",
+        "90",
+        "--method",
+        "all",
+        "--trace-res",
+        "all",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("| hiz | 160x90 |") && stdout.contains("| linear | 160x90 |"), "the table: {stdout}");
+    assert!(stdout.contains("| hiz | 160x90 | half |") && stdout.contains("| linear | 160x90 | full |"), "the table: {stdout}");
 
     let report: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     assert!(report["adapter"].as_str().is_some_and(|s| !s.is_empty()) && report["backend"].is_string(), "{report}");
     let runs = report["runs"].as_array().unwrap();
-    let methods: Vec<&str> = runs.iter().map(|r| r["method"].as_str().unwrap()).collect();
-    assert_eq!(methods, ["linear", "dda", "hiz"]);
+    let methods: Vec<(&str, &str)> = runs.iter().map(|r| (r["method"].as_str().unwrap(), r["trace_res"].as_str().unwrap())).collect();
+    assert_eq!(methods, [("linear", "full"), ("linear", "half"), ("dda", "full"), ("dda", "half"), ("hiz", "full"), ("hiz", "half")]);
     let timestamps = report["source"] == "timestamps";
     for r in runs {
-        let m = r["method"].as_str().unwrap();
-        assert_eq!((r["width"].as_u64(), r["height"].as_u64(), r["trace_res"].as_str()), (Some(160), Some(90), Some("full")));
-        assert_eq!(r["default"].as_bool(), Some(m == "hiz"), "the default run is Hi-Z's: {r}");
+        let (m, res) = (r["method"].as_str().unwrap(), r["trace_res"].as_str().unwrap());
+        assert_eq!((r["width"].as_u64(), r["height"].as_u64()), (Some(160), Some(90)));
+        assert_eq!(r["default"].as_bool(), Some(m == "hiz" && res == "full"), "the default run is Hi-Z's at full resolution: {r}");
         stats_ok(&format!("{m} frame"), &r["frame"], true);
         for key in ["fetches_mean", "fetches_p99"] {
             let v = r[key].as_f64().unwrap();
@@ -61,15 +75,17 @@ fn bench_smoke_every_method_at_160x90() {
         assert!(passes.keys().any(|k| k.contains("trace")), "a trace pass: {passes:?}");
         let mut sum = 0.0;
         for (name, s) in passes {
-            // The pyramid pass is empty unless the method is Hi-Z: it may take no time.
-            stats_ok(&format!("{m} {name}"), s, name != "pyramid");
+            // The pyramid pass is empty unless the method is Hi-Z, and the upsample unless the
+            // trace is at half resolution: they may take no time.
+            let may_be_empty = name == "pyramid" || (name == "upsample" && res == "full");
+            stats_ok(&format!("{m} {res} {name}"), s, !may_be_empty);
             sum += s["mean"].as_f64().unwrap();
         }
         let frame = r["frame"]["mean"].as_f64().unwrap();
         assert!(sum <= frame * (1.0 + 1e-9), "{m}: the passes ({sum:.3} ms) add up to more than the frame ({frame:.3} ms)");
         let ratio = r["trace_vs_linear"].as_f64().unwrap();
         assert!(ratio.is_finite() && ratio > 0.0, "{m}: trace_vs_linear {ratio}");
-        if m == "linear" {
+        if m == "linear" && res == "full" {
             assert!((ratio - 1.0).abs() < 1e-12, "linear against itself: {ratio}");
         }
     }

@@ -38,17 +38,19 @@ fn number(row: &Value, key: &str) -> f64 {
     row[key].as_f64().unwrap_or_else(|| panic!("`{key}` missing or not a number in {row}"))
 }
 
-/// Figures measured at 256x144 on lavapipe (llvmpipe, LLVM 15) by this test's run:
-/// `(case, method, IoU, false-hit rate, missed-hit rate, FLIP over hit pixels)`.
+/// Figures measured at 256x144 on lavapipe (llvmpipe, LLVM 15) by this test's run, on the
+/// projected water mesh: `(case, method, IoU, false-hit rate, missed-hit rate, FLIP over hit
+/// pixels)`. (`hiz+half` runs too; its cost is judged by the mirror test and in
+/// `docs/quality.md`.)
 const MEASURED: [(&str, &str, f64, f64, f64, f64); 8] = [
-    ("calm", "linear", 0.918, 0.073, 0.032, 0.186),
+    ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
     ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.185),
-    ("calm", "dda", 0.915, 0.064, 0.045, 0.178),
+    ("calm", "dda", 0.915, 0.064, 0.045, 0.179),
     ("calm", "hiz", 0.943, 0.025, 0.039, 0.171),
-    ("top-down", "linear", 0.709, 0.464, 0.165, 0.516),
-    ("top-down", "linear+validation", 0.283, 0.188, 0.708, 0.475),
-    ("top-down", "dda", 0.558, 0.071, 0.427, 0.406),
-    ("top-down", "hiz", 0.302, 0.059, 0.692, 0.450),
+    ("top-down", "linear", 0.705, 0.455, 0.162, 0.506),
+    ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
+    ("top-down", "dda", 0.597, 0.089, 0.382, 0.381),
+    ("top-down", "hiz", 0.348, 0.052, 0.645, 0.435),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
 /// few silhouette pixels between LLVM versions; 0.02 is about 2% of the hit pixels.
@@ -63,11 +65,11 @@ fn compare_on_calm_and_top_down() {
     let out = compare(&args);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "{stderr}");
-    assert!(stderr.contains("[1/8] calm") && stderr.contains("[8/8] top-down"), "a progress line per case and method: {stderr}");
+    assert!(stderr.contains("[1/10] calm") && stderr.contains("[10/10] top-down"), "a progress line per case and method: {stderr}");
     assert!(stdout.contains("| case | method | hit IoU |") && stdout.contains("| top-down | hiz |"), "the table: {stdout}");
 
     let rows: Vec<Value> = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    assert_eq!(rows.len(), 8, "one object per case and method");
+    assert_eq!(rows.len(), 10, "one object per case and method");
     for row in &rows {
         for key in ["iou", "false_hit_rate", "missed_hit_rate", "avoidable_miss_rate", "unavoidable_miss_rate", "flip_mean", "flip_hits"] {
             let v = number(row, key);
@@ -104,7 +106,7 @@ fn compare_on_calm_and_top_down() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The seed's Fig. 7: from above, the linear march's false hits; validation removes them.
     let seed_false = number(row("top-down", "linear"), "false_hit_rate");
-    assert!(seed_false >= 0.464 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
+    assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // Hi-Z's fetches against the seed's march, at the seed's defaults.
     let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));
     let ratio = |key: &str| number(hiz, key) / number(linear, key);

@@ -164,7 +164,8 @@ impl<'a> Tracer<'a> {
         let aspect = size.0 as f32 / size.1 as f32;
         let inv_view = camera.view().inverse();
         let view_proj = camera.projection(aspect) * camera.view();
-        let model = scene.boat_transform(time);
+        let mesh = water_ssr::scene::MeshView::new(&scene.water, camera, size);
+        let model = scene.boat_transform_on(time, &|xz| mesh.cell_at(xz));
         Ok(Self {
             scene,
             camera,
@@ -177,7 +178,7 @@ impl<'a> Tracer<'a> {
             terms: waves::wave_terms(&scene.water.waves),
             boat: WorldMesh::new("boat", &scene.boat, model)?,
             cap: WorldMesh::new("water_clip", &scene.water_clip, model)?,
-            water: WaterSurface::new(&scene.water, time, view_proj)?,
+            water: WaterSurface::new(&scene.water, camera, size, time)?,
             view_proj,
         })
     }

@@ -1,18 +1,20 @@
 //! The water surface exactly as the GPU rasterises it.
 //!
-//! The GPU draws [`water_ssr::scene::water_grid`], each rest vertex displaced by
-//! [`waves::displace`] at time `t`, as flat triangles; the fragment shader evaluates
-//! [`waves::normal`] at the perspective-correctly interpolated rest position. Here the same
+//! The GPU draws the mesh of [`MeshView`] for the camera and target size (a projected grid,
+//! or the fixed grid), each rest vertex displaced by [`waves::displace_lod`] with its cell
+//! size at time `t`, as flat triangles; the fragment shader evaluates [`waves::normal`] at
+//! the perspective-correctly interpolated rest position. Here the same
 //! displaced triangles are ray traced, and the rest position is interpolated with the hit's
 //! barycentric weights (perspective-correct interpolation on the GPU is exactly the 3D
 //! barycentric interpolation), so both evaluate the normal at the same rest position.
 //! Only triangles that touch the view frustum are kept; the others cannot be seen by a
-//! primary ray. Flat water is the plane y = 0 over the grid's square, exactly.
+//! primary ray. Flat water on the fixed grid is the plane y = 0 over the grid's square,
+//! exactly; on a projected grid, its flat triangles.
 
-use glam::{Mat4, Vec2, Vec3, Vec4};
-use water_ssr::scene::water_grid;
+use glam::{Vec2, Vec3, Vec4};
+use water_ssr::scene::MeshView;
 use water_ssr::waves::{self, WaveTerm};
-use water_ssr::WaterSettings;
+use water_ssr::{Camera, WaterSettings};
 
 use crate::triangles::{Triangles, TrianglesError};
 
@@ -29,12 +31,12 @@ pub struct WaterHit {
 
 /// The water at one instant, ready for ray casts.
 pub enum WaterSurface {
-    /// All waves flat: the plane y = 0 inside `|x|, |z| <= extent`.
+    /// All waves flat on the fixed grid: the plane y = 0 inside `|x|, |z| <= extent`.
     Flat {
         /// Half the side of the grid.
         extent: f32,
     },
-    /// The displaced grid triangles that touch the view frustum.
+    /// The displaced mesh triangles that touch the view frustum.
     Displaced {
         /// Triangles and BVH; `None` when no triangle is in view.
         triangles: Option<Box<Triangles>>,
@@ -44,24 +46,27 @@ pub enum WaterSurface {
 }
 
 impl WaterSurface {
-    /// The surface of `water` at time `t`, keeping what the camera with `view_proj` can see.
-    pub fn new(water: &WaterSettings, t: f32, view_proj: Mat4) -> Result<Self, TrianglesError> {
-        if water.is_flat() {
-            return Ok(Self::Flat { extent: water.extent });
+    /// The surface of `water` at time `t` as the GPU meshes it for `camera` on a `size`
+    /// target, keeping what the camera can see.
+    pub fn new(water: &WaterSettings, camera: &Camera, size: (u32, u32), t: f32) -> Result<Self, TrianglesError> {
+        let view = MeshView::new(water, camera, size);
+        if let (MeshView::Fixed { extent, .. }, true) = (view, water.is_flat()) {
+            return Ok(Self::Flat { extent });
         }
-        let grid = water_grid(water.grid_resolution, water.extent);
+        let view_proj = camera.projection(size.0 as f32 / size.1 as f32) * camera.view();
+        let mesh = view.mesh();
         let terms: Vec<WaveTerm> = waves::wave_terms(&water.waves);
-        let positions: Vec<Vec3> = grid.positions.iter().map(|&r| waves::displace(&terms, r, t)).collect();
+        let positions: Vec<Vec3> = mesh.vertices.iter().map(|v| waves::displace_lod(&terms, Vec2::from(v.rest), t, v.cell)).collect();
         let outcodes: Vec<u8> = positions.iter().map(|&p| outcode(view_proj * p.extend(1.0))).collect();
-        let visible: Vec<u32> = grid
-            .indices
+        let indices = mesh.shape.indices();
+        let visible: Vec<u32> = indices
             .chunks_exact(3)
             .filter(|tri| tri.iter().fold(0x3f, |acc, &i| acc & outcodes[i as usize]) == 0)
             .flatten()
             .copied()
             .collect();
         let triangles = Triangles::new("water", positions, &visible)?.map(Box::new);
-        Ok(Self::Displaced { triangles, rest: grid.positions })
+        Ok(Self::Displaced { triangles, rest: mesh.vertices.iter().map(|v| Vec2::from(v.rest)).collect() })
     }
 
     /// Number of triangles traced (0 for the exact plane).
@@ -109,13 +114,19 @@ mod tests {
 
     #[test]
     fn displaced_hits_lie_on_the_wave_surface() {
-        let water = WaterSettings::default();
+        let fixed = WaterSettings { mesh: water_ssr::WaterMeshKind::Fixed, ..WaterSettings::default() };
         let camera = Camera::default();
-        let view_proj = camera.projection(16.0 / 9.0) * camera.view();
-        let surface = WaterSurface::new(&water, 1.0, view_proj).unwrap();
-        let full = (water.grid_resolution * water.grid_resolution * 2) as usize;
+        let surface = WaterSurface::new(&fixed, &camera, (320, 180), 1.0).unwrap();
+        let full = (fixed.grid_resolution * fixed.grid_resolution * 2) as usize;
         assert!(surface.triangle_count() > 0 && surface.triangle_count() < full, "culling kept {}", surface.triangle_count());
-        let terms = waves::wave_terms(&water.waves);
+        let projected = WaterSurface::new(&WaterSettings::default(), &camera, (320, 180), 1.0).unwrap();
+        let cells = (320 / 6 + 1) * (180 / 6 + 1) * 2;
+        assert!(
+            projected.triangle_count() > cells / 2 && projected.triangle_count() < 3 * cells,
+            "projected: {}",
+            projected.triangle_count()
+        );
+        let terms = waves::wave_terms(&fixed.waves);
         let dir = (camera.target - camera.eye).normalize();
         let down = (dir - Vec3::Y * 0.3).normalize();
         let hit = surface.cast(camera.eye, down, f32::MAX).expect("a ray aimed down hits the water");

@@ -128,11 +128,13 @@ fn water_mask_and_shading_match_the_gpu_on_waves() {
         eprintln!(
             "camera {k}: water IoU {water_iou:.4}; mean |sRGB diff| water {water_diff:.4} ({water_n} px), boat {boat_diff:.4} ({boat_n} px), sky {sky_diff:.4} ({sky_n} px)"
         );
-        if water_iou < 0.995 || water_diff > 0.003 || boat_diff > 0.003 || sky_diff > 0.003 {
+        if water_iou < 0.999 || water_diff > 0.003 || boat_diff > 0.003 || sky_diff > 0.003 {
             save_on_failure(&format!("waves_camera{k}"), &reference, &gpu.color.data);
         }
         assert!(water_n > 5000 && boat_n > 500, "camera {k}: too few pixels to judge");
-        assert!(water_iou >= 0.995, "camera {k}: water masks IoU {water_iou:.4} < 0.995");
+        // The bound for the view-dependent mesh: the same triangles on both sides
+        // (measured 1.0000 at both cameras).
+        assert!(water_iou >= 0.999, "camera {k}: water masks IoU {water_iou:.4} < 0.999");
         assert!(water_diff <= 0.003, "camera {k}: water colour differs by {water_diff:.4}");
         assert!(boat_diff <= 0.003, "camera {k}: boat colour differs by {boat_diff:.4}");
         if judge_sky {

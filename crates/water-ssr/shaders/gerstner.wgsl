@@ -23,15 +23,24 @@ struct Water {
     specular: vec4<f32>,
 };
 
-fn gerstner_position(water: Water, xz: vec2<f32>) -> vec3<f32> {
+// The share of a wave of wave number k kept in the displacement of a mesh whose cells are
+// `cell` metres wide: waves shorter than two cells fade out (waves.rs, `fade`).
+fn wave_fade(k: f32, cell: f32) -> f32 {
+    let wavelength = 6.2831855 / k;
+    let x = clamp((wavelength - 2.0 * cell) / (2.0 * cell + 1e-6), 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+}
+
+fn gerstner_position(water: Water, xz: vec2<f32>, cell: f32) -> vec3<f32> {
     var p = vec3<f32>(xz.x, 0.0, xz.y);
     for (var i = 0u; i < water.wave_count; i++) {
         let w = water.waves[i];
         let theta = w.dir_amp_k.w * dot(w.dir_amp_k.xy, xz) - w.omega_q.x * water.time;
         let c = cos(theta);
-        p.x += w.omega_q.y * w.dir_amp_k.z * w.dir_amp_k.x * c;
-        p.y += w.dir_amp_k.z * sin(theta);
-        p.z += w.omega_q.y * w.dir_amp_k.z * w.dir_amp_k.y * c;
+        let a = w.dir_amp_k.z * wave_fade(w.dir_amp_k.w, cell);
+        p.x += w.omega_q.y * a * w.dir_amp_k.x * c;
+        p.y += a * sin(theta);
+        p.z += w.omega_q.y * a * w.dir_amp_k.y * c;
     }
     return p;
 }

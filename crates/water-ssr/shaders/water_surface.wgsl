@@ -1,8 +1,9 @@
 // water_surface.wgsl: the water's geometry (docs/method.md, "The water surface pass").
 //
-// The grid is displaced by the Gerstner sum in the vertex shader; the fragment shader writes
-// what the trace and the shading need: the world position and the exact analytic normal,
-// evaluated per pixel from the undisplaced grid position. Water behind the clip depth lies
+// The mesh (scene/water_mesh.rs) is displaced by the Gerstner sum in the vertex shader, less
+// the waves too short for the vertex's cell; the fragment shader writes what the trace and the
+// shading need: the world position and the analytic normal of every wave, evaluated per pixel
+// from the undisplaced position (so short waves stay in the normal, Bruneton et al. 2010). Water behind the clip depth lies
 // inside a hull and is not drawn. Needs common.wgsl and gerstner.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
@@ -17,8 +18,8 @@ struct VertexOutput {
 };
 
 @vertex
-fn vs_main(@location(0) rest: vec2<f32>) -> VertexOutput {
-    let world = gerstner_position(water, rest);
+fn vs_main(@location(0) rest: vec2<f32>, @location(1) cell: f32) -> VertexOutput {
+    let world = gerstner_position(water, rest, cell);
     var out: VertexOutput;
     out.clip = camera.view_proj * vec4<f32>(world, 1.0);
     out.world = world;

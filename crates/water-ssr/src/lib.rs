@@ -31,7 +31,7 @@
 //! ) {
 //!     let water = WaterSettings::default();
 //!     // Once:
-//!     let mut pass = WaterPass::new(device, queue, wgpu::TextureFormat::Rgba8UnormSrgb, &water);
+//!     let mut pass = WaterPass::new(device, queue, wgpu::TextureFormat::Rgba8UnormSrgb);
 //!     // After creating or resizing your targets (this also makes the pass's own targets):
 //!     let inputs = WaterInputs {
 //!         size,
@@ -44,7 +44,7 @@
 //!     let bindings = pass.bind(device, &inputs);
 //!     // Every frame:
 //!     let (sun, sky, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
-//!     pass.prepare(queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr });
+//!     pass.prepare(device, queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr });
 //!     let targets = WaterTargets { color: frame, depth: frame_depth, debug: None };
 //!     pass.record(encoder, &bindings, &targets, Default::default());
 //! }
@@ -73,5 +73,7 @@ pub use error::{ContextError, ReadbackError, RendererError, SettingsError, SizeE
 pub use offscreen::{Offscreen, OFFSCREEN_FORMAT};
 pub use renderer::{FrameInput, FramePass, Renderer, RendererConfig, PASS_NAMES};
 pub use scene::{Mesh, Scene, Vertex};
-pub use settings::{HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, WaterSettings, Wave, MAX_WAVES};
+pub use settings::{
+    HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind, WaterSettings, Wave, MAX_WAVES,
+};
 pub use timing::PassTimings;

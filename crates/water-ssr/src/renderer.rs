@@ -6,7 +6,7 @@ use crate::camera::Camera;
 use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
 use crate::passes::{BoatPass, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
-use crate::scene::Scene;
+use crate::scene::{MeshView, Scene};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::SceneTargets;
 use crate::timing::{GpuTimer, PassTimings};
@@ -21,12 +21,14 @@ pub enum FramePass {
     Clip,
     /// The sky into the output.
     Sky,
-    /// The water grid into position, normal and depth.
+    /// The water mesh into position, normal and depth.
     WaterSurface,
     /// The min-depth pyramid (empty unless the method is Hi-Z).
     Pyramid,
     /// The reflection trace.
     Trace,
+    /// The half-resolution trace's upsample (empty at full resolution).
+    Upsample,
     /// The water's shading into the output.
     WaterShade,
     /// The boat over the water.
@@ -35,13 +37,14 @@ pub enum FramePass {
 
 impl FramePass {
     /// Every pass, in recording order.
-    pub const ALL: [FramePass; 8] = [
+    pub const ALL: [FramePass; 9] = [
         FramePass::Boat,
         FramePass::Clip,
         FramePass::Sky,
         FramePass::WaterSurface,
         FramePass::Pyramid,
         FramePass::Trace,
+        FramePass::Upsample,
         FramePass::WaterShade,
         FramePass::Overlay,
     ];
@@ -55,6 +58,7 @@ impl FramePass {
             FramePass::WaterSurface => "water surface",
             FramePass::Pyramid => "pyramid",
             FramePass::Trace => "trace",
+            FramePass::Upsample => "upsample",
             FramePass::WaterShade => "water shade",
             FramePass::Overlay => "overlay",
         }
@@ -120,7 +124,7 @@ impl Renderer {
         let targets = SceneTargets::new(&device, config.size, config.debug_outputs)?;
         let boat = BoatPass::new(&device, &scene.boat, &scene.water_clip, config.output_format);
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
-        let water = WaterPass::new(&device, &queue, config.output_format, &scene.water);
+        let water = WaterPass::new(&device, &queue, config.output_format);
         let water_bindings = bind_water(&device, &water, &targets, &sky);
         let timer = GpuTimer::new(&device, &queue, &PASS_NAMES);
         Ok(Self { device, queue, config, scene, ssr, targets, boat, sky, water, water_bindings, timer })
@@ -160,10 +164,10 @@ impl Renderer {
         Ok(())
     }
 
-    /// Replaces the water settings after validating them (rebuilding the grid if needed).
+    /// Replaces the water settings after validating them (the next frame rebuilds the mesh
+    /// buffers if needed).
     pub fn set_water(&mut self, water: WaterSettings) -> Result<(), SettingsError> {
         water.validate()?;
-        self.water.set_grid(&self.device, &water);
         self.scene.water = water;
         Ok(())
     }
@@ -197,10 +201,12 @@ impl Renderer {
         let scene = &self.scene;
         let camera = CameraUniform::new(&frame.camera, w, h);
         let light = LightUniform::new(&scene.sun, &scene.sky);
-        let model = scene.boat_transform(frame.time);
+        let mesh = MeshView::new(&scene.water, &frame.camera, (w, h));
+        let model = scene.boat_transform_on(frame.time, &|xz| mesh.cell_at(xz));
         self.boat.prepare(&self.queue, &camera, &light, &BoatUniform::new(model, &frame.camera, &scene.material, None));
         self.sky.prepare(&self.queue, &camera);
         self.water.prepare(
+            &self.device,
             &self.queue,
             &self.water_bindings,
             &WaterFrame {
@@ -219,7 +225,7 @@ impl Renderer {
         let cts = |p: FramePass| self.timer.as_ref().map(|timer| timer.compute_pass(p as usize));
         // boat -> scene colour, normal, depth; cap -> clip depth; sky -> output;
         // water surface -> position, normal, depth; scene depth -> pyramid;
-        // (pyramid, scene normal, water surface) -> trace -> hit texture;
+        // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample);
         // (hit texture, scene colour, sky) -> water shading -> output; boat -> output.
         self.boat.record_scene(encoder, &t.scene_color.view, &t.scene_normal.view, &t.scene_depth.view, ts(FramePass::Boat));
         self.boat.record_clip(encoder, &t.clip_depth.view, ts(FramePass::Clip));
@@ -227,7 +233,7 @@ impl Renderer {
         let debug = t.debug.as_ref().map(|d| (&d.reflection.view, &d.aux.view));
         let timestamps = WaterTimestamps {
             surface: ts(FramePass::WaterSurface),
-            ssr: SsrTimestamps { pyramid: cts(FramePass::Pyramid), trace: cts(FramePass::Trace) },
+            ssr: SsrTimestamps { pyramid: cts(FramePass::Pyramid), trace: cts(FramePass::Trace), upsample: cts(FramePass::Upsample) },
             shade: ts(FramePass::WaterShade),
         };
         self.water.record(encoder, &self.water_bindings, &WaterTargets { color: output, depth: &t.output_depth.view, debug }, timestamps);

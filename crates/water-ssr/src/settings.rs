@@ -63,6 +63,74 @@ impl TraceMethod {
     }
 }
 
+/// How many rays the trace casts (`docs/method.md`, "Half-resolution tracing").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum TraceResolution {
+    /// One ray per pixel.
+    #[default]
+    Full,
+    /// One ray per 2x2 pixels, then a depth- and normal-aware upsample to full resolution.
+    /// Cost: about a quarter of the trace, plus the upsample (four texel reads per pixel).
+    Half,
+}
+
+impl TraceResolution {
+    /// Every resolution, default first.
+    pub const ALL: [TraceResolution; 2] = [TraceResolution::Full, TraceResolution::Half];
+
+    /// Name on command lines, in scene files and in results.
+    pub fn name(self) -> &'static str {
+        match self {
+            TraceResolution::Full => "full",
+            TraceResolution::Half => "half",
+        }
+    }
+
+    /// The resolution called `name` (see [`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Pixels per ray along each axis.
+    pub fn scale(self) -> u32 {
+        match self {
+            TraceResolution::Full => 1,
+            TraceResolution::Half => 2,
+        }
+    }
+}
+
+/// How the water surface is meshed (`docs/method.md`, "The water mesh").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum WaterMeshKind {
+    /// A projected grid rebuilt for every view: cells of about `cell_pixels` on screen from
+    /// the boat to the horizon, nothing drawn outside the view, short waves faded out of the
+    /// displacement where cells are too large for them. The default.
+    #[default]
+    Projected,
+    /// The world-space grid of `grid_resolution` cells per side over `±extent`, the same
+    /// for every view: fine at the boat, sub-pixel near the horizon. Kept for comparison.
+    Fixed,
+}
+
+impl WaterMeshKind {
+    /// Every kind, default first.
+    pub const ALL: [WaterMeshKind; 2] = [WaterMeshKind::Projected, WaterMeshKind::Fixed];
+
+    /// Name on command lines and in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            WaterMeshKind::Projected => "projected",
+            WaterMeshKind::Fixed => "fixed",
+        }
+    }
+
+    /// The kind called `name` (see [`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
 impl std::fmt::Display for TraceMethod {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
@@ -134,6 +202,8 @@ pub struct SsrSettings {
     pub enabled: bool,
     /// The tracing method.
     pub method: TraceMethod,
+    /// Rays per pixel: full, or one per 2x2 pixels with an upsample (every method).
+    pub resolution: TraceResolution,
     /// [`TraceMethod::Linear`]: march iterations per water pixel. Range 1..=4096. Cost: linear
     /// in this, one depth fetch per step.
     pub max_steps: u32,
@@ -179,6 +249,7 @@ impl Default for SsrSettings {
         Self {
             enabled: true,
             method: TraceMethod::default(),
+            resolution: TraceResolution::Full,
             max_steps: 160,
             step_size: 0.08,
             bias: 0.12,
@@ -275,11 +346,19 @@ pub struct WaterSettings {
     pub fresnel: bool,
     /// Reflectance at normal incidence F0 of Schlick's term, in [0, 1]; water is about 0.02.
     pub fresnel_f0: f32,
-    /// Grid cells per side of the water mesh, in [8, 2048]. Cost: `(n+1)^2` vertices each
-    /// running the wave sum; spacing grows with distance so the grid reaches `extent`.
+    /// How the water is meshed: a projected grid per view (the default) or the fixed grid.
+    pub mesh: WaterMeshKind,
+    /// [`WaterMeshKind::Projected`]: side of a grid cell on screen, in pixels, in [2, 64].
+    /// Cost: about `width * height / cell_pixels^2` cells, two triangles each; larger cells
+    /// fade more of the short waves out of the geometry (they stay in the normals).
+    pub cell_pixels: f32,
+    /// [`WaterMeshKind::Fixed`]: grid cells per side, in [8, 2048]. Cost: `(n+1)^2`
+    /// vertices each running the wave sum, whatever the view; spacing grows with distance so
+    /// the grid reaches `extent`.
     pub grid_resolution: u32,
-    /// Half the side of the water grid, in metres, in [1, 100000]. Large enough to reach the
-    /// horizon of the default camera.
+    /// How far the water reaches, in metres, in [1, 100000]: half the side of the fixed
+    /// grid, or the greatest view depth of the projected one (which also stops short of the
+    /// camera's far plane). Large enough to reach the horizon of the default camera.
     pub extent: f32,
 }
 
@@ -300,6 +379,8 @@ impl Default for WaterSettings {
             reflectivity: 0.8,
             fresnel: true,
             fresnel_f0: 0.02,
+            mesh: WaterMeshKind::Projected,
+            cell_pixels: 6.0,
             grid_resolution: 512,
             extent: 4000.0,
         }
@@ -335,6 +416,7 @@ impl WaterSettings {
         range("water.shininess", self.shininess, 1.0, 10_000.0)?;
         range("water.reflectivity", self.reflectivity, 0.0, 1.0)?;
         range("water.fresnel_f0", self.fresnel_f0, 0.0, 1.0)?;
+        range("water.cell_pixels", self.cell_pixels, 2.0, 64.0)?;
         int_range("water.grid_resolution", self.grid_resolution, 8, 2048)?;
         range("water.extent", self.extent, 1.0, 100_000.0)?;
         Ok(())
@@ -531,7 +613,7 @@ mod tests {
             assert_eq!(field_of(s.validate()), field);
         }
         type Water = fn(&mut WaterSettings);
-        let water: [(&str, Water); 10] = [
+        let water: [(&str, Water); 12] = [
             ("water.color[2]", |w| w.color[2] = 1.1),
             ("water.diffuse", |w| w.diffuse = 1.1),
             ("water.specular", |w| w.specular = 10.1),
@@ -540,6 +622,8 @@ mod tests {
             ("water.reflectivity", |w| w.reflectivity = 1.1),
             ("water.fresnel_f0", |w| w.fresnel_f0 = 1.1),
             ("water.grid_resolution", |w| w.grid_resolution = 2049),
+            ("water.cell_pixels", |w| w.cell_pixels = 1.5),
+            ("water.cell_pixels", |w| w.cell_pixels = f32::NAN),
             ("water.extent", |w| w.extent = 0.5),
             ("water.waves[0].speed", |w| w.waves[0].speed = 1001.0),
         ];

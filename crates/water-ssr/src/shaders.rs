@@ -28,6 +28,8 @@ pub const SSR_DDA: &str = include_str!("../shaders/ssr/dda.wgsl");
 pub const SSR_HIZ: &str = include_str!("../shaders/ssr/hiz.wgsl");
 /// The trace pass's entry point and hit validation.
 pub const SSR_TRACE: &str = include_str!("../shaders/ssr/trace.wgsl");
+/// The half-resolution trace's upsample.
+pub const SSR_UPSAMPLE: &str = include_str!("../shaders/ssr/upsample.wgsl");
 /// Where the pyramid's levels lie in its buffer.
 pub const SSR_PYRAMID_LAYOUT: &str = include_str!("../shaders/ssr/pyramid_layout.wgsl");
 /// The min-depth pyramid.
@@ -87,6 +89,11 @@ pub fn ssr_trace_module(method: TraceMethod) -> String {
     module(&[COMMON, SSR_PYRAMID_LAYOUT, SSR_COMMON, tracer, SSR_TRACE])
 }
 
+/// Complete module source of the half-resolution upsample pass.
+pub fn ssr_upsample_module() -> String {
+    module(&[COMMON, SSR_UPSAMPLE])
+}
+
 /// Complete module source of the depth pyramid pass.
 pub fn pyramid_module() -> String {
     module(&[SSR_PYRAMID_LAYOUT, SSR_PYRAMID])
@@ -106,6 +113,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("water_surface".to_owned(), water_surface_module()),
         ("water_shade".to_owned(), water_shade_module()),
         ("pyramid".to_owned(), pyramid_module()),
+        ("ssr_upsample".to_owned(), ssr_upsample_module()),
         ("debug_view".to_owned(), debug_view_module()),
     ];
     for m in TraceMethod::ALL {

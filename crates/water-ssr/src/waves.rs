@@ -42,15 +42,31 @@ pub fn wave_terms(waves: &[Wave]) -> Vec<WaveTerm> {
         .collect()
 }
 
+/// How much of a wave of wave number `k` a mesh with cells `cell` metres wide keeps in its
+/// displacement: all of it when the wavelength spans four cells or more, none at two or
+/// fewer, smoothly between (`gerstner.wgsl`'s `wave_fade`). `cell = 0` keeps every wave.
+pub fn fade(k: f32, cell: f32) -> f32 {
+    let wavelength = std::f32::consts::TAU / k;
+    let x = ((wavelength - 2.0 * cell) / (2.0 * cell + 1e-6)).clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
 /// The displaced surface point for the rest position `xz` at time `t` seconds.
 pub fn displace(terms: &[WaveTerm], xz: Vec2, t: f32) -> Vec3 {
+    displace_lod(terms, xz, t, 0.0)
+}
+
+/// [`displace`] on a mesh whose cell at `xz` is `cell` metres wide: waves too short for the
+/// cell are faded out ([`fade`]), as the GPU's vertex shader does.
+pub fn displace_lod(terms: &[WaveTerm], xz: Vec2, t: f32, cell: f32) -> Vec3 {
     let mut p = Vec3::new(xz.x, 0.0, xz.y);
     for w in terms {
         let theta = w.k * w.dir.dot(xz) - w.omega * t;
         let (s, c) = theta.sin_cos();
-        p.x += w.q * w.amplitude * w.dir.x * c;
-        p.y += w.amplitude * s;
-        p.z += w.q * w.amplitude * w.dir.y * c;
+        let a = w.amplitude * fade(w.k, cell);
+        p.x += w.q * a * w.dir.x * c;
+        p.y += a * s;
+        p.z += w.q * a * w.dir.y * c;
     }
     p
 }
@@ -81,6 +97,19 @@ mod tests {
         assert!(terms.is_empty());
         assert_eq!(displace(&terms, Vec2::new(3.0, -2.0), 1.0), Vec3::new(3.0, 0.0, -2.0));
         assert_eq!(normal(&terms, Vec2::new(3.0, -2.0), 1.0), Vec3::Y);
+    }
+
+    #[test]
+    fn fade_keeps_long_waves_and_drops_short_ones() {
+        let k = |wavelength: f32| std::f32::consts::TAU / wavelength;
+        assert_eq!(fade(k(1.7), 0.0), 1.0);
+        assert_eq!(fade(k(4.0), 1.0), 1.0);
+        assert_eq!(fade(k(2.0), 1.0), 0.0);
+        assert!((fade(k(3.0), 1.0) - 0.5).abs() < 1e-4);
+        let terms = wave_terms(&crate::WaterSettings::default().waves);
+        let xz = Vec2::new(0.3, 0.2);
+        assert_eq!(displace_lod(&terms, xz, 1.0, 0.0), displace(&terms, xz, 1.0));
+        assert_eq!(displace_lod(&terms, xz, 1.0, 100.0), Vec3::new(0.3, 0.0, 0.2), "cells larger than every wave: flat");
     }
 
     #[test]

@@ -2,14 +2,15 @@
 //! cover the mirror image (hit-mask IoU) and match its colours (FLIP) at three cameras; with
 //! SSR off the same check must fail; the linear march's binary refinement must lower the
 //! error over the same pixels; a boat 40 m away seen from 0.5 m above the water must reflect
-//! with Hi-Z, and not with the linear march at its defaults (its reach is 12.8 m).
+//! with Hi-Z, and not with the linear march at its defaults (its reach is 12.8 m); tracing at
+//! half resolution costs little against full.
 
 mod common;
 
 use common::{context, mirror_cameras, render, save_failure, score, Frame, MirrorScore, SIZE};
 use glam::Vec3;
 use water_ssr::mirror::render_planar_mirror;
-use water_ssr::{Camera, HitValidation, Scene, SsrSettings, TraceMethod};
+use water_ssr::{Camera, HitValidation, Scene, SsrSettings, TraceMethod, TraceResolution};
 
 /// Hit-mask IoU every method must reach at every test camera.
 const MIN_IOU: f64 = 0.85;
@@ -77,6 +78,100 @@ fn every_method_matches_the_planar_mirror_on_flat_water() {
     }
     eprintln!("FLIP target {TARGET_FLIP}: see docs/quality.md for the cameras that miss it");
     common::assert_clean(&ctx);
+}
+
+/// Half-resolution tracing (one ray per 2x2 pixels, upsampled) against full resolution, on
+/// the same mirror. The hit mask may change only along its own outline (within two pixels of
+/// a pixel where full resolution decides the other way: one ray per 2x2 block cannot place an
+/// edge more finely; measured 0, 0 and 1 pixels elsewhere, at most 5 allowed). Near the hull's
+/// outline (water pixels with something other than water within two pixels), where a careless
+/// upsample would pull a hit or a miss across the edge, the half-resolution hits may not fall
+/// further behind the mirror than 0.05 of IoU. FLIP over the hit pixels rises by 0.030, 0.029
+/// and 0.060 at these 320x180 images, whose mast and rails are one or two pixels wide: each
+/// camera is held to that plus [`FLIP_MARGIN`]. The bound (+0.02 at 640x360 on the
+/// calm, gentle and close-up cases) is `compare`'s to judge (`docs/quality.md`).
+#[test]
+fn half_resolution_costs_little_against_the_mirror() {
+    let ctx = context();
+    let scene = flat_scene();
+    let half = SsrSettings { resolution: TraceResolution::Half, ..SsrSettings::default() };
+    // Every camera is measured and printed before any is judged.
+    let mut results = Vec::new();
+    for (k, camera) in mirror_cameras().into_iter().enumerate() {
+        let mirror = render_planar_mirror(&ctx, &scene, &camera, 0.0, 0.0, SIZE).unwrap();
+        let full_frame = render(&ctx, &scene, &SsrSettings::default(), camera, SIZE);
+        let half_frame = render(&ctx, &scene, &half, camera, SIZE);
+        let (full, halved) = (score(&full_frame, &mirror), score(&half_frame, &mirror));
+        let edge = near_outline(&full_frame);
+        let (edge_full, edge_half) = (edge_iou(&full_frame, &mirror, &edge), edge_iou(&half_frame, &mirror, &edge));
+        let stray = changed_off_the_outline(&full_frame, &half_frame);
+        eprintln!(
+            "camera {k}: full {full:?}; half {halved:?}; {stray} changed off the outline; near the outline ({} px) IoU {edge_full:.3} full, {edge_half:.3} half",
+            edge.len()
+        );
+        if halved.flip > full.flip + 0.07 {
+            save_failure(&format!("mirror_half_camera{k}"), &half_frame, &mirror, &halved);
+        }
+        results.push((k, full.flip, halved.flip, stray, edge.len(), edge_full, edge_half));
+    }
+    const MEASURED_FLIP_RISE: [f64; 3] = [0.030, 0.029, 0.060];
+    for (k, full, half, stray, edge, edge_full, edge_half) in results {
+        let bound = full + MEASURED_FLIP_RISE[k] + FLIP_MARGIN;
+        assert!(half <= bound, "camera {k}: half-resolution FLIP {half:.3} vs {full:.3} at full (at most {bound:.3})");
+        assert!(stray <= 5, "camera {k}: {stray} pixels change hit or miss at half resolution away from the mask's outline");
+        assert!(edge > 100, "camera {k}: only {edge} pixels near the outline");
+        assert!(edge_half >= edge_full - 0.05, "camera {k}: near the outline IoU {edge_half:.3} at half vs {edge_full:.3} at full");
+    }
+    common::assert_clean(&ctx);
+}
+
+/// Visible water pixels where `half` decides hit or miss differently from `full`, with no
+/// pixel within two pixels where `full` decides the other way.
+fn changed_off_the_outline(full: &Frame, half: &Frame) -> usize {
+    let (w, h) = (SIZE.0 as i32, SIZE.1 as i32);
+    let hit = |f: &Frame, x: i32, y: i32| f.reflection.data[4 * (y * w + x) as usize + 3] > 0.5;
+    let water = |x: i32, y: i32| full.aux.data[4 * (y * w + x) as usize] > 0.5;
+    let mut stray = 0;
+    for y in 0..h {
+        for x in 0..w {
+            if !water(x, y) || hit(full, x, y) == hit(half, x, y) {
+                continue;
+            }
+            let here = hit(full, x, y);
+            let near_edge = (-2..=2).any(|dy: i32| {
+                (-2..=2).any(|dx: i32| {
+                    let (u, v) = (x + dx, y + dy);
+                    u >= 0 && v >= 0 && u < w && v < h && hit(full, u, v) != here
+                })
+            });
+            stray += usize::from(!near_edge);
+        }
+    }
+    stray
+}
+
+/// Visible water pixels with a pixel that is not visible water within two pixels.
+fn near_outline(frame: &Frame) -> Vec<usize> {
+    let (w, h) = (SIZE.0 as i32, SIZE.1 as i32);
+    let water = |x: i32, y: i32| x < 0 || y < 0 || x >= w || y >= h || frame.aux.data[4 * (y * w + x) as usize] > 0.5;
+    (0..w * h)
+        .filter(|&i| {
+            let (x, y) = (i % w, i / w);
+            water(x, y) && (-2..=2).any(|dy| (-2..=2).any(|dx| !water(x + dx, y + dy)))
+        })
+        .map(|i| i as usize)
+        .collect()
+}
+
+/// Hit-mask IoU against the mirror over `pixels` only.
+fn edge_iou(frame: &Frame, mirror: &water_ssr::readback::Image<f32>, pixels: &[usize]) -> f64 {
+    let (mut inter, mut union) = (0, 0);
+    for &i in pixels {
+        let (s, m) = (frame.reflection.data[4 * i + 3] > 0.5, mirror.data[4 * i + 3] > 0.5);
+        inter += usize::from(s && m);
+        union += usize::from(s || m);
+    }
+    inter as f64 / union.max(1) as f64
 }
 
 #[test]

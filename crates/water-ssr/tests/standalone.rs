@@ -121,7 +121,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
 
     // The constant reflectivity: the colours checked below are the wall's times 0.8.
     let water = WaterSettings { fresnel: false, ..WaterSettings::default() }.flat();
-    let mut pass = WaterPass::new(&ctx.device, &ctx.queue, OFFSCREEN_FORMAT, &water);
+    let mut pass = WaterPass::new(&ctx.device, &ctx.queue, OFFSCREEN_FORMAT);
     let inputs = WaterInputs {
         size: SIZE,
         scene_color: &scene_color.view,
@@ -133,6 +133,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
     let bindings = pass.bind(&ctx.device, &inputs);
     let (sun, sky_settings, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
     pass.prepare(
+        &ctx.device,
         &ctx.queue,
         &bindings,
         &WaterFrame { camera: &camera, size: SIZE, time: 0.0, water: &water, sun: &sun, sky: &sky_settings, ssr: &ssr },

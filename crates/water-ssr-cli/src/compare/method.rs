@@ -1,7 +1,7 @@
 //! The GPU reflection methods `compare` can judge. Each is a way of producing the water
 //! pass's reflection layer; add a variant (and its settings mapping) to compare another.
 
-use water_ssr::{HitValidation, SsrSettings, TraceMethod};
+use water_ssr::{HitValidation, SsrSettings, TraceMethod, TraceResolution};
 
 use crate::UsageError;
 
@@ -17,11 +17,13 @@ pub enum Method {
     Dda,
     /// Hi-Z traversal with hit validation.
     HiZ,
+    /// Hi-Z traced at half resolution (one ray per 2x2 pixels) and upsampled.
+    HiZHalf,
 }
 
 impl Method {
     /// Every method, in report order.
-    pub const ALL: [Method; 4] = [Method::Linear, Method::LinearValidated, Method::Dda, Method::HiZ];
+    pub const ALL: [Method; 5] = [Method::Linear, Method::LinearValidated, Method::Dda, Method::HiZ, Method::HiZHalf];
 
     /// Name on the command line and in results.
     pub fn name(self) -> &'static str {
@@ -30,6 +32,7 @@ impl Method {
             Method::LinearValidated => "linear+validation",
             Method::Dda => "dda",
             Method::HiZ => "hiz",
+            Method::HiZHalf => "hiz+half",
         }
     }
 
@@ -40,6 +43,7 @@ impl Method {
             Method::LinearValidated => "the seed's march with hit validation (off-screen, background, back-face, confidence, fades)",
             Method::Dda => TraceMethod::Dda.description(),
             Method::HiZ => TraceMethod::HiZ.description(),
+            Method::HiZHalf => "Hi-Z at half resolution, one ray per 2x2 pixels, depth- and normal-aware upsample",
         }
     }
 
@@ -50,7 +54,8 @@ impl Method {
             Method::Linear => SsrSettings { method: TraceMethod::Linear, validation: HitValidation::off(), ..user.clone() },
             Method::LinearValidated => SsrSettings { method: TraceMethod::Linear, ..user.clone() },
             Method::Dda => SsrSettings { method: TraceMethod::Dda, ..user.clone() },
-            Method::HiZ => SsrSettings { method: TraceMethod::HiZ, ..user.clone() },
+            Method::HiZ => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Full, ..user.clone() },
+            Method::HiZHalf => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Half, ..user.clone() },
         }
     }
 

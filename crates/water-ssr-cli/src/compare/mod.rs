@@ -35,7 +35,7 @@ pub struct CompareArgs {
     pub suite_file: Option<PathBuf>,
     /// GPU methods to judge: `all`, or names separated by commas: linear (the seed, no hit
     /// validation), linear+validation, dda, hiz.
-    #[arg(long, default_value = "all", value_name = "all|linear|linear+validation|dda|hiz")]
+    #[arg(long, default_value = "all", value_name = "all|linear|linear+validation|dda|hiz|hiz+half")]
     pub method: String,
     /// Image width in pixels.
     #[arg(long, default_value_t = 320)]

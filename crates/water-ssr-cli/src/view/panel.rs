@@ -8,7 +8,9 @@
 
 use egui::{Slider, SliderClamping, Ui};
 use water_ssr::passes::debug_view::DebugView;
-use water_ssr::{HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, WaterSettings, Wave, MAX_WAVES};
+use water_ssr::{
+    HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind, WaterSettings, Wave, MAX_WAVES,
+};
 
 use super::camera::CameraMode;
 use super::scene::SceneWants;
@@ -36,6 +38,7 @@ const UNIT: Range<f32> = 0.0..=1.0;
 const SPECULAR: Range<f32> = 0.0..=10.0;
 const SHININESS: Range<f32> = 1.0..=10_000.0;
 const GRID: Range<u32> = 8..=2048;
+const CELL_PIXELS: Range<f32> = 2.0..=64.0;
 const EXTENT: Range<f32> = 1.0..=100_000.0;
 const AMPLITUDE: Range<f32> = 0.0..=10.0;
 const WAVELENGTH: Range<f32> = 0.01..=10_000.0;
@@ -287,6 +290,7 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
     let SsrSettings {
         enabled,
         method,
+        resolution,
         max_steps,
         step_size,
         bias,
@@ -305,6 +309,11 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
         egui::ComboBox::from_label("method").selected_text(method.name()).show_ui(ui, |ui| {
             for m in TraceMethod::ALL {
                 ui.selectable_value(method, m, m.name()).on_hover_text(m.description());
+            }
+        });
+        egui::ComboBox::from_label("trace resolution").selected_text(resolution.name()).show_ui(ui, |ui| {
+            for r in TraceResolution::ALL {
+                ui.selectable_value(resolution, r, r.name());
             }
         });
         if *method != TraceMethod::Linear {
@@ -350,6 +359,8 @@ fn water_ui(ui: &mut Ui, w: &mut WaterSettings) {
         reflectivity,
         fresnel,
         fresnel_f0,
+        mesh,
+        cell_pixels,
         grid_resolution,
         extent,
     } = w;
@@ -364,8 +375,16 @@ fn water_ui(ui: &mut Ui, w: &mut WaterSettings) {
     float(ui, specular, SPECULAR, false, "specular k_S");
     color(ui, specular_color, "specular colour");
     float(ui, shininess, SHININESS, true, "shininess m");
-    int(ui, grid_resolution, GRID, true, "grid cells per side");
-    float(ui, extent, EXTENT, true, "grid half extent (m)");
+    egui::ComboBox::from_label("water mesh").selected_text(mesh.name()).show_ui(ui, |ui| {
+        for kind in WaterMeshKind::ALL {
+            ui.selectable_value(mesh, kind, kind.name());
+        }
+    });
+    match mesh {
+        WaterMeshKind::Projected => float(ui, cell_pixels, CELL_PIXELS, false, "cell size on screen (px)"),
+        WaterMeshKind::Fixed => int(ui, grid_resolution, GRID, true, "grid cells per side"),
+    }
+    float(ui, extent, EXTENT, true, "water reach (m)");
     ui.separator();
     let mut remove = None;
     for (i, wave) in waves.iter_mut().enumerate() {
@@ -584,8 +603,9 @@ pub(crate) mod tests {
             w.validate()
         };
         type WaterField = fn(&mut WaterSettings, f32);
-        let fields: [(WaterField, Range<f32>); 10] = [
+        let fields: [(WaterField, Range<f32>); 11] = [
             (|w, v| w.reflectivity = v, UNIT),
+            (|w, v| w.cell_pixels = v, CELL_PIXELS),
             (|w, v| w.diffuse = v, UNIT),
             (|w, v| w.specular = v, SPECULAR),
             (|w, v| w.shininess = v, SHININESS),

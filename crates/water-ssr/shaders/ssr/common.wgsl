@@ -23,7 +23,8 @@ struct Ssr {
     edge_fade: f32,
     distance_fade: f32,
     camera_fade: f32,
-    _pad: f32,
+    // 1: one ray per pixel; 2: one per 2x2 pixels, into the half-resolution targets.
+    trace_scale: u32,
 };
 
 @group(0) @binding(0) var<uniform> camera: Camera;
@@ -43,6 +44,9 @@ struct Ssr {
 @group(1) @binding(5) var hit_out: texture_storage_2d<rgba32float, write>;
 // x: depth (or pyramid) fetches made for this pixel.
 @group(1) @binding(6) var fetch_out: texture_storage_2d<r32float, write>;
+// Half resolution only: the traced pixel's water normal (xyz) and view depth (w; 0 = none),
+// which ssr/upsample.wgsl compares each full-resolution pixel against.
+@group(1) @binding(7) var guide_out: texture_storage_2d<rgba16float, write>;
 
 // What a method found along one ray.
 struct Hit {

@@ -1,6 +1,7 @@
 // ssr/trace.wgsl: the trace pass's entry point (docs/method.md, "Hit validation").
 //
-// One invocation per pixel. On visible water it builds the reflected ray from the water's
+// One invocation per pixel, or per 2x2 pixels at half resolution, where the block's first
+// pixel of visible water is traced for all four. On visible water it builds the reflected ray from the water's
 // stored position and normal, runs the method's `trace_ray`, and validates the hit: off
 // screen, background and back-face hits are refused; the rest are weighed by the thickness
 // confidence `(1 - smoothstep(0, thickness, gap))^2` and by the screen-edge, distance and
@@ -41,24 +42,45 @@ fn confidence(hit: Hit, dir_view: vec3<f32>, ray_world: vec3<f32>) -> f32 {
     return c;
 }
 
+// Water at `texel` that the scene does not cover (hidden water is covered later: nothing to
+// trace there).
+fn visible_water(texel: vec2<i32>) -> bool {
+    let surface = textureLoad(surface_position, texel, 0);
+    if surface.w < 0.5 {
+        return false;
+    }
+    let clip = camera.view_proj * vec4<f32>(surface.xyz, 1.0);
+    return clip.z / clip.w <= textureLoad(scene_depth, texel, 0);
+}
+
 @compute @workgroup_size(8, 8)
 fn trace_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<u32>(screen_size());
-    if any(id.xy >= size) {
+    let scale = ssr.trace_scale;
+    if any(id.xy * scale >= size) {
         return;
     }
-    let texel = vec2<i32>(id.xy);
-    let surface = textureLoad(surface_position, texel, 0);
+    let out_texel = vec2<i32>(id.xy);
+    // The pixel this invocation traces: at half resolution, the block's first water pixel.
+    var texel = out_texel * i32(scale);
+    var water = false;
+    for (var k = 0u; k < scale * scale && !water; k++) {
+        let candidate = out_texel * i32(scale) + vec2<i32>(i32(k % scale), i32(k / scale));
+        if all(vec2<u32>(candidate) < size) && visible_water(candidate) {
+            texel = candidate;
+            water = true;
+        }
+    }
     var result = vec4<f32>(0.0);
     var fetches = 0u;
-    if surface.w > 0.5 && has_flag(SSR_ENABLED) {
-        let world = surface.xyz;
-        let clip = camera.view_proj * vec4<f32>(world, 1.0);
-        // Water hidden behind the scene is covered by it later: nothing to trace.
-        if clip.z / clip.w <= textureLoad(scene_depth, texel, 0) {
-            let n = textureLoad(surface_normal, texel, 0).xyz;
+    var guide = vec4<f32>(0.0);
+    if water {
+        let world = textureLoad(surface_position, texel, 0).xyz;
+        let n = textureLoad(surface_normal, texel, 0).xyz;
+        let origin = (camera.view * vec4<f32>(world, 1.0)).xyz;
+        guide = vec4<f32>(n, -origin.z);
+        if has_flag(SSR_ENABLED) {
             let r = reflect(normalize(world - camera.eye.xyz), n);
-            let origin = (camera.view * vec4<f32>(world, 1.0)).xyz;
             let dir = normalize((camera.view * vec4<f32>(r, 0.0)).xyz);
             let hit = trace_ray(origin, dir, texel);
             fetches = hit.fetches;
@@ -70,6 +92,9 @@ fn trace_main(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
     }
-    textureStore(hit_out, texel, result);
-    textureStore(fetch_out, texel, vec4<f32>(f32(fetches), 0.0, 0.0, 0.0));
+    textureStore(hit_out, out_texel, result);
+    textureStore(fetch_out, out_texel, vec4<f32>(f32(fetches), 0.0, 0.0, 0.0));
+    if scale > 1u {
+        textureStore(guide_out, out_texel, guide);
+    }
 }

@@ -4,6 +4,7 @@
 pub mod boat;
 pub mod mesh;
 pub mod water_grid;
+pub mod water_mesh;
 
 use glam::{Mat4, Quat, Vec2, Vec3};
 
@@ -12,6 +13,7 @@ use crate::settings::{SkySettings, SunSettings, WaterSettings};
 use crate::waves;
 pub use mesh::{Mesh, Vertex};
 pub use water_grid::{water_grid, WaterGrid};
+pub use water_mesh::{GridShape, MeshVertex, MeshView, WaterMesh};
 
 /// Blinn-Phong constants shared by every boat surface (albedo comes per vertex).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,14 +84,28 @@ impl Scene {
     /// Object-to-world matrix of the floating boat at time `t`: heave is the mean wave
     /// height under the float points, pitch and roll follow the bow-stern and port-starboard
     /// height differences. Heights are sampled at the rest position of each point, which
-    /// ignores the waves' small horizontal displacement.
+    /// ignores the waves' small horizontal displacement. Every wave counts, as on the fixed
+    /// grid; [`Self::boat_transform_on`] floats the boat on the mesh of one view.
     pub fn boat_transform(&self, t: f32) -> Mat4 {
+        self.boat_transform_on(t, &|_| 0.0)
+    }
+
+    /// [`Self::boat_transform`] on a mesh whose cell at rest position `xz` is `cell(xz)`
+    /// metres wide ([`MeshView::cell_at`]): the boat follows the waves that mesh draws, not
+    /// the ones it fades out.
+    pub fn boat_transform_on(&self, t: f32, cell: &dyn Fn(Vec2) -> f32) -> Mat4 {
         let pts = &self.float_points;
         if pts.is_empty() || self.water.is_flat() {
             return Mat4::IDENTITY;
         }
         let terms = waves::wave_terms(&self.water.waves);
-        let h: Vec<f32> = pts.iter().map(|p| waves::displace(&terms, Vec2::new(p.x, p.z), t).y).collect();
+        let h: Vec<f32> = pts
+            .iter()
+            .map(|p| {
+                let xz = Vec2::new(p.x, p.z);
+                waves::displace_lod(&terms, xz, t, cell(xz)).y
+            })
+            .collect();
         let heave = h.iter().sum::<f32>() / h.len() as f32;
         // Least-squares plane y = heave + a x + b z through the samples.
         let (mut sxx, mut szz, mut sxy, mut szy) = (0.0, 0.0, 0.0, 0.0);

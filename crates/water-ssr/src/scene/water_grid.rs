@@ -26,14 +26,7 @@ pub fn water_grid(resolution: u32, extent: f32) -> WaterGrid {
     let coord = |i: u32| spread(2.0 * i as f32 / n as f32 - 1.0, extent);
     let axis: Vec<f32> = (0..=n).map(coord).collect();
     let positions = axis.iter().flat_map(|&z| axis.iter().map(move |&x| Vec2::new(x, z))).collect();
-    let mut indices = Vec::with_capacity((n * n * 6) as usize);
-    for j in 0..n {
-        for i in 0..n {
-            let a = j * (n + 1) + i;
-            let (b, c, d) = (a + 1, a + n + 2, a + n + 1);
-            indices.extend([a, d, c, a, c, b]);
-        }
-    }
+    let indices = super::water_mesh::GridShape { columns: n, rows: n }.indices();
     WaterGrid { positions, indices }
 }
 

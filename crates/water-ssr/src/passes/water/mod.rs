@@ -1,6 +1,6 @@
 //! The water with screen-space reflections, usable on its own (`docs/method.md`, "Passes").
 //!
-//! [`WaterPass`] records four passes: the surface (grid into position, normal and depth),
+//! [`WaterPass`] records four passes: the surface (mesh into position, normal and depth),
 //! the depth pyramid and the trace ([`SsrPass`]), and the shading over the caller's colour.
 //! It knows nothing of boats: it reads any scene's colour, depth and (optionally) normal
 //! views, an environment cube for misses, and optionally a clip depth (water behind it is
@@ -14,6 +14,7 @@ use surface::{SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
 use crate::passes::ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+use crate::scene::MeshView;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
 use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
@@ -89,7 +90,7 @@ pub struct WaterFrame<'a> {
     pub ssr: &'a SsrSettings,
 }
 
-/// Water grid, Gerstner displacement, SSR and shading.
+/// Water mesh, Gerstner displacement, SSR and shading.
 pub struct WaterPass {
     surface: WaterSurfacePass,
     ssr: SsrPass,
@@ -98,19 +99,14 @@ pub struct WaterPass {
 }
 
 impl WaterPass {
-    /// Builds the pipelines for `output_format` and the grid for `water`.
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, output_format: wgpu::TextureFormat, water: &WaterSettings) -> Self {
+    /// Builds the pipelines for `output_format`.
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, output_format: wgpu::TextureFormat) -> Self {
         Self {
-            surface: WaterSurfacePass::new(device, water),
+            surface: WaterSurfacePass::new(device),
             ssr: SsrPass::new(device),
             shade: WaterShadePass::new(device, output_format),
             no_clip: far_depth_texel(device, queue),
         }
-    }
-
-    /// Rebuilds the water grid when `water`'s resolution or extent changed.
-    pub fn set_grid(&mut self, device: &wgpu::Device, water: &WaterSettings) {
-        self.surface.set_grid(device, water);
     }
 
     /// Creates the size-dependent targets and binds the scene textures the pass reads.
@@ -141,11 +137,13 @@ impl WaterPass {
         WaterBindings { surface_position, surface_normal, ssr, surface_group, shade_group }
     }
 
-    /// Uploads this frame's uniforms. `frame.ssr` must be valid ([`SsrSettings::validate`]).
-    pub fn prepare(&mut self, queue: &wgpu::Queue, bindings: &WaterBindings, frame: &WaterFrame<'_>) {
+    /// Uploads this frame's uniforms and water mesh (built for `frame.camera`, see
+    /// [`MeshView`]). `frame.ssr` and `frame.water` must be valid (`validate()`).
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bindings: &WaterBindings, frame: &WaterFrame<'_>) {
         let camera = CameraUniform::new(frame.camera, frame.size.0, frame.size.1);
         let water = WaterUniform::new(frame.water, frame.time);
-        self.surface.prepare(queue, &camera, &water);
+        let mesh = MeshView::new(frame.water, frame.camera, frame.size);
+        self.surface.prepare(device, queue, (&camera, &water), &mesh);
         self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr);
         self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water);
     }

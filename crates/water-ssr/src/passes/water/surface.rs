@@ -1,30 +1,38 @@
-//! The water's geometry: the Gerstner-displaced grid, writing world position and analytic
+//! The water's geometry: the Gerstner-displaced mesh, writing world position and analytic
 //! normal per pixel and the water's depth (`docs/method.md`, "The water surface pass").
 
 use wgpu::util::DeviceExt;
 
+use crate::scene::{GridShape, MeshVertex, MeshView};
+
 use crate::passes::{color_attachment, depth_attachment, depth_state, opaque, texture_entry_for, uniform_buffer, uniform_entry};
-use crate::scene::water_grid;
-use crate::settings::WaterSettings;
 use crate::targets::{NORMAL_FORMAT, POSITION_FORMAT};
 use crate::uniforms::{CameraUniform, WaterUniform};
 
-/// The grid's GPU buffers and what they were built for.
-struct Grid {
-    resolution: u32,
-    extent: f32,
+/// What a set of mesh buffers was built for: buffers are rebuilt only when this changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum MeshKey {
+    /// The fixed grid, uploaded once.
+    Fixed { resolution: u32, extent: f32 },
+    /// Projected grids of at most this shape, vertices uploaded every frame.
+    Projected(GridShape),
+}
+
+/// The mesh's GPU buffers and how much of them this frame draws.
+struct MeshBuffers {
+    key: MeshKey,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
 }
 
-/// Draws the water grid into the position and normal targets and a depth target.
+/// Draws the water mesh into the position and normal targets and a depth target.
 pub struct WaterSurfacePass {
     camera: wgpu::Buffer,
     water: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
-    grid: Option<Grid>,
+    mesh: Option<MeshBuffers>,
 }
 
 /// Where the surface pass draws.
@@ -38,8 +46,8 @@ pub struct SurfaceTargets<'a> {
 }
 
 impl WaterSurfacePass {
-    /// The pipeline, and the grid for `water`.
-    pub fn new(device: &wgpu::Device, water: &WaterSettings) -> Self {
+    /// The pipeline; the mesh is built by [`Self::prepare`].
+    pub fn new(device: &wgpu::Device) -> Self {
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("WaterSurfacePass::layout"),
@@ -66,9 +74,9 @@ impl WaterSurfacePass {
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
                 buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: 8,
+                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x2],
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32],
                 })],
             },
             primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
@@ -83,33 +91,13 @@ impl WaterSurfacePass {
             multiview_mask: None,
             cache: None,
         });
-        let mut pass = Self {
+        Self {
             camera: uniform_buffer::<CameraUniform>(device, "WaterSurfacePass::camera"),
             water: uniform_buffer::<WaterUniform>(device, "WaterSurfacePass::water"),
             layout,
             pipeline,
-            grid: None,
-        };
-        pass.set_grid(device, water);
-        pass
-    }
-
-    /// Rebuilds the grid when `water`'s resolution or extent changed.
-    pub fn set_grid(&mut self, device: &wgpu::Device, water: &WaterSettings) {
-        if self.grid.as_ref().is_some_and(|g| g.resolution == water.grid_resolution && g.extent == water.extent) {
-            return;
+            mesh: None,
         }
-        let grid = water_grid(water.grid_resolution, water.extent);
-        let init = |label: &str, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
-        self.grid = Some(Grid {
-            resolution: water.grid_resolution,
-            extent: water.extent,
-            vertices: init("WaterSurfacePass::grid_vertices", bytemuck::cast_slice(&grid.positions), wgpu::BufferUsages::VERTEX),
-            indices: init("WaterSurfacePass::grid_indices", bytemuck::cast_slice(&grid.indices), wgpu::BufferUsages::INDEX),
-            index_count: grid.indices.len() as u32,
-        });
     }
 
     /// The bind group over a clip depth (water behind it is not drawn).
@@ -125,13 +113,38 @@ impl WaterSurfacePass {
         })
     }
 
-    /// Uploads this frame's camera and waves.
-    pub fn prepare(&self, queue: &wgpu::Queue, camera: &CameraUniform, water: &WaterUniform) {
-        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
-        queue.write_buffer(&self.water, 0, bytemuck::bytes_of(water));
+    /// Uploads this frame's camera and waves and the mesh for `view`, rebuilding the mesh
+    /// buffers when the kind of mesh or its largest shape changed.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, uniforms: (&CameraUniform, &WaterUniform), view: &MeshView) {
+        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(uniforms.0));
+        queue.write_buffer(&self.water, 0, bytemuck::bytes_of(uniforms.1));
+        let key = match *view {
+            MeshView::Fixed { resolution, extent } => MeshKey::Fixed { resolution, extent },
+            MeshView::Projected(_) => MeshKey::Projected(view.capacity()),
+        };
+        let rebuild = self.mesh.as_ref().is_none_or(|m| m.key != key);
+        if let MeshKey::Fixed { .. } = key {
+            if rebuild {
+                let mesh = view.mesh();
+                self.mesh = Some(mesh_buffers(device, key, bytemuck::cast_slice(&mesh.vertices), mesh.shape));
+            }
+            return;
+        }
+        let capacity = view.capacity();
+        if rebuild {
+            let zeros = vec![0u8; capacity.vertex_count() * std::mem::size_of::<MeshVertex>()];
+            self.mesh = Some(mesh_buffers(device, key, &zeros, capacity));
+        }
+        let mesh = view.mesh();
+        let buffers = self.mesh.as_mut().expect("built above");
+        if !mesh.vertices.is_empty() {
+            queue.write_buffer(&buffers.vertices, 0, bytemuck::cast_slice(&mesh.vertices));
+        }
+        // Row-major: this frame's rows are a prefix of the capacity's indices.
+        buffers.index_count = mesh.shape.index_count() as u32;
     }
 
-    /// Draws the grid.
+    /// Draws the mesh of the last [`Self::prepare`].
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -148,11 +161,25 @@ impl WaterSurfacePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(grid) = &self.grid else { return };
+        let Some(mesh) = self.mesh.as_ref().filter(|m| m.index_count > 0) else { return };
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, group, &[]);
-        pass.set_vertex_buffer(0, grid.vertices.slice(..));
-        pass.set_index_buffer(grid.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..grid.index_count, 0, 0..1);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+    }
+}
+
+/// Vertex and index buffers for a grid of `shape`, the vertices initialised from `vertices`.
+fn mesh_buffers(device: &wgpu::Device, key: MeshKey, vertices: &[u8], shape: GridShape) -> MeshBuffers {
+    let init = |label: &str, contents: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+    };
+    let indices = shape.indices();
+    MeshBuffers {
+        key,
+        vertices: init("WaterSurfacePass::mesh_vertices", vertices, wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST),
+        indices: init("WaterSurfacePass::mesh_indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
+        index_count: indices.len() as u32,
     }
 }
