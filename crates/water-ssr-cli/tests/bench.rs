@@ -32,33 +32,35 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_bench");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let json = dir.join("bench.json");
-    let out = bench(&[
-        "--frames",
-        "3",
-        "--warmup",
-        "1",
-        "--width",
-        "160",
-        "--height",
-        "90",
-        "--method",
-        "all",
-        "--trace-res",
-        "all",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
+    let (json, trace, plot) = (dir.join("bench.json"), dir.join("trace.json"), dir.join("plot.svg"));
+    let files = [json.to_str().unwrap(), trace.to_str().unwrap(), plot.to_str().unwrap()];
+    #[rustfmt::skip]
+    let args = [
+        "--frames", "3", "--warmup", "1", "--width", "160", "--height", "90", "--method", "all", "--trace-res", "all",
+        "--json", files[0], "--trace", files[1], "--plot", files[2],
+    ];
+    let out = bench(&args);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(stdout.contains("| hiz | 160x90 | half |") && stdout.contains("| linear | 160x90 | full |"), "the table: {stdout}");
 
     let report: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("hiz (half)") && svg.contains("megapixels"), "the plot names its lines and axes");
+    let chrome: Value = serde_json::from_slice(&std::fs::read(&trace).unwrap()).unwrap();
+    let events = chrome["traceEvents"].as_array().unwrap();
+    let frames = events.iter().filter(|e| e["name"] == "frame").count();
     assert!(report["adapter"].as_str().is_some_and(|s| !s.is_empty()) && report["backend"].is_string(), "{report}");
     let runs = report["runs"].as_array().unwrap();
     let methods: Vec<(&str, &str)> = runs.iter().map(|r| (r["method"].as_str().unwrap(), r["trace_res"].as_str().unwrap())).collect();
     assert_eq!(methods, [("linear", "full"), ("linear", "half"), ("dda", "full"), ("dda", "half"), ("hiz", "full"), ("hiz", "half")]);
     let timestamps = report["source"] == "timestamps";
+    if timestamps {
+        assert_eq!(frames, 6 * 3, "the trace holds every timed frame of the six runs");
+        let traces = events.iter().filter(|e| e["name"] == "trace").count();
+        assert_eq!(traces, 6 * 3, "and each frame's trace pass");
+        assert!(events.iter().filter(|e| e["ph"] == "X").all(|e| e["dur"].as_f64().is_some_and(|d| d >= 0.0)), "durations");
+    }
     for r in runs {
         let (m, res) = (r["method"].as_str().unwrap(), r["trace_res"].as_str().unwrap());
         assert_eq!((r["width"].as_u64(), r["height"].as_u64()), (Some(160), Some(90)));

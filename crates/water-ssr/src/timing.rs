@@ -5,6 +5,8 @@
 pub struct PassTimings {
     /// `(pass name, milliseconds)` in recording order.
     pub passes: Vec<(&'static str, f64)>,
+    /// When each pass of [`Self::passes`] started, milliseconds after the first one did.
+    pub starts_ms: Vec<f64>,
     /// From the start of the first pass to the end of the last, milliseconds: the frame on
     /// the GPU, gaps between passes included.
     pub span_ms: f64,
@@ -87,6 +89,8 @@ impl GpuTimer {
             .collect();
         let first = ticks.iter().step_by(2).copied().min().unwrap_or(0);
         let last = ticks.iter().skip(1).step_by(2).copied().max().unwrap_or(0);
-        Some(PassTimings { passes, span_ms: last.saturating_sub(first) as f64 * self.period_ns * 1e-6 })
+        let ms = |t: u64| t.saturating_sub(first) as f64 * self.period_ns * 1e-6;
+        let starts_ms = ticks.iter().step_by(2).map(|&t| ms(t)).collect();
+        Some(PassTimings { passes, starts_ms, span_ms: ms(last) })
     }
 }

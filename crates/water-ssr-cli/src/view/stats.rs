@@ -126,7 +126,7 @@ mod tests {
     fn fps_and_means_follow_the_samples() {
         let mut s = FrameStats::default();
         assert_eq!(s.fps(), None);
-        let t = PassTimings { passes: vec![("boat", 1.0), ("water", 3.0)], span_ms: 4.5 };
+        let t = PassTimings { passes: vec![("boat", 1.0), ("water", 3.0)], starts_ms: vec![0.0, 1.5], span_ms: 4.5 };
         for _ in 0..100 {
             s.push(20.0, Some(&t), None);
         }

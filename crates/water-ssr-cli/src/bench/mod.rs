@@ -1,6 +1,8 @@
 //! `water-ssr bench`: frame and per-pass GPU times of every method and resolution, with
 //! the depth fetches per water pixel and each trace's cost against the seed's march, as a
-//! table and as JSON.
+//! table and as JSON, and optionally a Chrome trace and a plot ([`output`]).
+
+mod output;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -43,7 +45,13 @@ pub struct BenchArgs {
     /// Write the results here as JSON.
     #[arg(long, value_name = "FILE.json")]
     pub json: Option<PathBuf>,
-    /// Overwrite --json if it exists.
+    /// Write every timed frame and pass here as a Chrome trace (chrome://tracing, Perfetto).
+    #[arg(long, value_name = "FILE.json")]
+    pub trace: Option<PathBuf>,
+    /// Draw median frame time against resolution, one line per method, as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Overwrite --json, --trace and --plot files that exist.
     #[arg(long)]
     pub force: bool,
     #[command(flatten)]
@@ -120,6 +128,9 @@ pub struct Run {
     /// Mean trace time over the linear march's at the same size (`None` without a linear
     /// run or without timestamps).
     pub trace_vs_linear: Option<f64>,
+    /// Every timed frame's passes, for `--trace`.
+    #[serde(skip)]
+    pub timeline: Vec<water_ssr::PassTimings>,
 }
 
 /// The whole result.
@@ -143,8 +154,11 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if a.frames == 0 {
         return Err(UsageError("--frames must be at least 1".into()).into());
     }
-    if let Some(path) = &a.json {
+    for path in [&a.json, &a.trace, &a.plot].into_iter().flatten() {
         check_writable(path, a.force)?;
+    }
+    if let Some(path) = a.plot.as_deref().filter(|p| p.extension().and_then(|e| e.to_str()) != Some("svg")) {
+        return Err(UsageError(output::PlotError::NotSvg(path.display().to_string()).to_string()).into());
     }
     let ResolvedScene { scene, camera, ssr } = a.scene.resolve(&a.camera, &no_ssr_flags()?)?;
     // A scene file's [ssr] table is honoured; the default run is the default method with the
@@ -183,6 +197,15 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         write_file(path, (json + "\n").as_bytes(), a.force)?;
         eprintln!("wrote {}", path.display());
     }
+    if let Some(path) = &a.trace {
+        let trace = serde_json::to_string(&output::chrome_trace(&report.runs)).context("JSON encoding failed")?;
+        write_file(path, (trace + "\n").as_bytes(), a.force)?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(path) = &a.plot {
+        output::plot(path, &report.runs, &report.adapter).map_err(|e| UsageError(e.to_string()))?;
+        eprintln!("wrote {}", path.display());
+    }
     if ctx.error_count() > 0 {
         anyhow::bail!("{} wgpu validation error(s) were reported (see log)", ctx.error_count());
     }
@@ -214,6 +237,7 @@ fn time_one(job: &Job<'_>, progress: &indicatif::ProgressBar) -> anyhow::Result<
     let mut renderer = Renderer::new(ctx, config, job.scene.clone(), job.ssr.clone())?;
     let target = Offscreen::new(&ctx.device, job.size)?;
     let mut frames = Vec::new();
+    let mut timeline = Vec::new();
     let mut passes: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
     for i in 0..job.warmup + job.frames {
         let input = FrameInput { camera: job.camera, time: i as f32 / 60.0 };
@@ -226,9 +250,10 @@ fn time_one(job: &Job<'_>, progress: &indicatif::ProgressBar) -> anyhow::Result<
         match timings {
             Some(t) => {
                 frames.push(t.span_ms);
-                for (name, ms) in t.passes {
+                for &(name, ms) in &t.passes {
                     passes.entry(name).or_default().push(ms);
                 }
+                timeline.push(t);
             }
             None => {
                 ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
@@ -249,6 +274,7 @@ fn time_one(job: &Job<'_>, progress: &indicatif::ProgressBar) -> anyhow::Result<
         fetches_mean,
         fetches_p99,
         trace_vs_linear: None,
+        timeline,
     })
 }
 
