@@ -36,6 +36,18 @@ enum Command {
     Scene(scene_cmd::SceneCmdArgs),
 }
 
+/// Turns Mesa's implicit `VK_LAYER_MESA_device_select` Vulkan layer off for the commands that
+/// open no window, unless the user chose otherwise: it connects to a Wayland display while
+/// listing GPUs, which prints `error: XDG_RUNTIME_DIR is invalid or not set` twice on a
+/// machine without a desktop session, though nothing failed. The layer only reorders GPUs for
+/// windows; wgpu picks the adapter itself.
+fn quiet_headless_vulkan() {
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        // Before any thread is started: nothing else reads the environment concurrently.
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
 /// An error caused by the user's input: reported in one line with exit code 2.
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
@@ -47,6 +59,9 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return clap_exit(&e),
     };
+    if matches!(cli.command, Some(Command::Render(_) | Command::Compare(_) | Command::Bench(_))) {
+        quiet_headless_vulkan();
+    }
     let result = match cli.command {
         Some(Command::Render(a)) => render::run(a),
         Some(Command::View(a)) => view::run(a),

@@ -73,14 +73,20 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
     let mut totals: Vec<Vec<f64>> = Vec::new();
     for i in 0..a.frames {
         let frame = FrameInput { camera, time: a.time + i as f32 / 60.0 };
+        let start = std::time::Instant::now();
         match target.render(&ctx, &mut renderer, &frame)? {
             Some(t) => {
                 let parts: Vec<String> = t.passes.iter().map(|(n, ms)| format!("{n} {ms:.3}")).collect();
                 println!("frame {:>4}/{}: {} | total {:.3} ms", i + 1, a.frames, parts.join(" "), t.total_ms());
                 totals.push(t.passes.iter().map(|p| p.1).chain([t.total_ms()]).collect());
             }
-            None if i == 0 => eprintln!("this adapter has no timestamp queries: no GPU times"),
-            None => {}
+            None => {
+                if i == 0 {
+                    eprintln!("this adapter has no timestamp queries: frame times are CPU wall time from submit to finish, no pass times");
+                }
+                ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
+                println!("frame {:>4}/{}: wall {:.3} ms", i + 1, a.frames, start.elapsed().as_secs_f64() * 1e3);
+            }
         }
     }
     if !totals.is_empty() {

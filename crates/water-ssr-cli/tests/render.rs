@@ -285,3 +285,20 @@ fn model_and_scene_files_change_the_image() {
     let changed = differing(&base, &red, 8, water_rows).len();
     assert!(changed * 2 > WATER_PIXELS, "the water reflects the new sky: {changed} of {WATER_PIXELS}");
 }
+
+/// Issue "a quiet, honest command line": a headless render on a machine without a desktop
+/// session (no XDG_RUNTIME_DIR) prints no error line when nothing failed. Mesa's device-select
+/// layer used to print two `error: XDG_RUNTIME_DIR is invalid` lines while listing GPUs.
+#[test]
+fn a_headless_render_without_a_desktop_session_prints_no_error() {
+    let dir = temp_dir("render_quiet");
+    let out = dir.join("quiet.png");
+    let mut cmd = bin();
+    cmd.env_remove("XDG_RUNTIME_DIR").env_remove("NODEVICE_SELECT").env_remove("WAYLAND_DISPLAY");
+    let output = cmd.args(["render", "--width", "32", "--height", "18", "--out"]).arg(&out).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.to_lowercase().contains("error")).collect();
+    assert!(errors.is_empty(), "no error lines when nothing failed: {errors:?}");
+    assert!(out.exists());
+}

@@ -1,6 +1,7 @@
-//! CPU cost of building the water mesh for one view (`MeshView::new` then `mesh()`), which
-//! the projected grid pays every frame: at the default camera and from above, at 1280x720
-//! and 1920x1080; the fixed grid, built once, for scale. `cargo bench -p water-ssr --bench mesh`.
+//! CPU cost of building the water mesh for one view (`MeshView::new` then `mesh()`), as the
+//! reference tracer does (the GPU builds it in its vertex shader): at the default camera and
+//! from above, at 1280x720 and 1920x1080; the fixed grid for scale.
+//! `cargo bench -p water-ssr --bench mesh`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::Vec3;

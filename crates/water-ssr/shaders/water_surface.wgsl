@@ -1,14 +1,16 @@
 // water_surface.wgsl: the water's geometry (docs/method.md, "The water surface pass").
 //
-// The mesh (scene/water_mesh.rs) is displaced by the Gerstner sum in the vertex shader, less
-// the waves too short for the vertex's cell; the fragment shader writes what the trace and the
-// shading need: the world position and the analytic normal of every wave, evaluated per pixel
-// from the undisplaced position (so short waves stay in the normal, Bruneton et al. 2010). Water behind the clip depth lies
-// inside a hull and is not drawn. Needs common.wgsl and gerstner.wgsl.
+// The mesh (water_mesh.wgsl, each vertex built from its index) is displaced by the Gerstner
+// sum in the vertex shader, less the waves too short for the vertex's cell; the fragment
+// shader writes what the trace and the shading need: the world position and the analytic
+// normal of every wave, evaluated per pixel from the undisplaced position (so short waves stay
+// in the normal, Bruneton et al. 2010). Water behind the clip depth lies inside a hull and is
+// not drawn. Needs common.wgsl, gerstner.wgsl and water_mesh.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> water: Water;
 @group(0) @binding(2) var clip_depth: texture_depth_2d;
+@group(0) @binding(3) var<uniform> mesh: Mesh;
 
 struct VertexOutput {
     @builtin(position) clip: vec4<f32>,
@@ -18,8 +20,10 @@ struct VertexOutput {
 };
 
 @vertex
-fn vs_main(@location(0) rest: vec2<f32>, @location(1) cell: f32) -> VertexOutput {
-    let world = gerstner_position(water, rest, cell);
+fn vs_main(@builtin(vertex_index) index: u32) -> VertexOutput {
+    let vertex = mesh_vertex(mesh, index);
+    let rest = vertex.rest;
+    let world = gerstner_position(water, rest, vertex.cell);
     var out: VertexOutput;
     out.clip = camera.view_proj * vec4<f32>(world, 1.0);
     out.world = world;

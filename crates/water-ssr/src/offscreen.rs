@@ -52,6 +52,7 @@ impl Offscreen {
         let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("Offscreen::encoder") });
         renderer.render(&mut encoder, &self.view, frame);
         ctx.queue.submit([encoder.finish()]);
+        renderer.end_frame();
         Ok(renderer.read_timings())
     }
 

@@ -9,7 +9,7 @@ use crate::passes::{BoatPass, SkyPass, SsrTimestamps, WaterBindings, WaterFrame,
 use crate::scene::{MeshView, Scene};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::SceneTargets;
-use crate::timing::{GpuTimer, PassTimings};
+use crate::timing::{FrameProfiler, PassTimings};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
 
 /// The timed passes of a frame, in recording order.
@@ -48,6 +48,11 @@ impl FramePass {
         FramePass::WaterShade,
         FramePass::Overlay,
     ];
+
+    /// The pass called `name` ([`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
 
     /// Name in timings and reports.
     pub const fn name(self) -> &'static str {
@@ -109,7 +114,7 @@ pub struct Renderer {
     sky: SkyPass,
     water: WaterPass,
     water_bindings: WaterBindings,
-    timer: Option<GpuTimer>,
+    profiler: FrameProfiler,
 }
 
 impl Renderer {
@@ -126,8 +131,8 @@ impl Renderer {
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
         let water = WaterPass::new(&device, &queue, config.output_format);
         let water_bindings = bind_water(&device, &water, &targets, &sky);
-        let timer = GpuTimer::new(&device, &queue, &PASS_NAMES);
-        Ok(Self { device, queue, config, scene, ssr, targets, boat, sky, water, water_bindings, timer })
+        let profiler = FrameProfiler::new(&device);
+        Ok(Self { device, queue, config, scene, ssr, targets, boat, sky, water, water_bindings, profiler })
     }
 
     /// Recreates the size-dependent targets (dropping the old ones); a zero size is refused
@@ -220,33 +225,75 @@ impl Renderer {
             },
         );
 
-        let t = &self.targets;
-        let ts = |p: FramePass| self.timer.as_ref().map(|timer| timer.pass(p as usize));
-        let cts = |p: FramePass| self.timer.as_ref().map(|timer| timer.compute_pass(p as usize));
         // boat -> scene colour, normal, depth; cap -> clip depth; sky -> output;
         // water surface -> position, normal, depth; scene depth -> pyramid;
         // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample);
         // (hit texture, scene colour, sky) -> water shading -> output; boat -> output.
-        self.boat.record_scene(encoder, &t.scene_color.view, &t.scene_normal.view, &t.scene_depth.view, ts(FramePass::Boat));
-        self.boat.record_clip(encoder, &t.clip_depth.view, ts(FramePass::Clip));
-        self.sky.record(encoder, output, ts(FramePass::Sky));
+        let t = &self.targets;
+        let profiler = &self.profiler;
+        let q = |p: FramePass, encoder: &mut wgpu::CommandEncoder| profiler.begin(p.name(), encoder);
+
+        let query = q(FramePass::Boat, encoder);
+        self.boat.record_scene(
+            encoder,
+            &t.scene_color.view,
+            &t.scene_normal.view,
+            &t.scene_depth.view,
+            query.render_pass_timestamp_writes(),
+        );
+        profiler.end(encoder, query);
+        let query = q(FramePass::Clip, encoder);
+        self.boat.record_clip(encoder, &t.clip_depth.view, query.render_pass_timestamp_writes());
+        profiler.end(encoder, query);
+        let query = q(FramePass::Sky, encoder);
+        self.sky.record(encoder, output, query.render_pass_timestamp_writes());
+        profiler.end(encoder, query);
+
         let debug = t.debug.as_ref().map(|d| (&d.reflection.view, &d.aux.view));
+        let water = [FramePass::WaterSurface, FramePass::Pyramid, FramePass::Trace, FramePass::Upsample, FramePass::WaterShade];
+        let [surface, pyramid, trace, upsample, shade] = water.map(|p| q(p, encoder));
         let timestamps = WaterTimestamps {
-            surface: ts(FramePass::WaterSurface),
-            ssr: SsrTimestamps { pyramid: cts(FramePass::Pyramid), trace: cts(FramePass::Trace), upsample: cts(FramePass::Upsample) },
-            shade: ts(FramePass::WaterShade),
+            surface: surface.render_pass_timestamp_writes(),
+            ssr: SsrTimestamps {
+                pyramid: pyramid.compute_pass_timestamp_writes(),
+                trace: trace.compute_pass_timestamp_writes(),
+                upsample: upsample.compute_pass_timestamp_writes(),
+            },
+            shade: shade.render_pass_timestamp_writes(),
         };
         self.water.record(encoder, &self.water_bindings, &WaterTargets { color: output, depth: &t.output_depth.view, debug }, timestamps);
-        self.boat.record_overlay(encoder, output, &t.output_depth.view, ts(FramePass::Overlay));
-        if let Some(timer) = &self.timer {
-            timer.resolve(encoder);
+        for query in [surface, pyramid, trace, upsample, shade] {
+            profiler.end(encoder, query);
         }
+
+        let query = q(FramePass::Overlay, encoder);
+        self.boat.record_overlay(encoder, output, &t.output_depth.view, query.render_pass_timestamp_writes());
+        profiler.end(encoder, query);
+        self.profiler.resolve(encoder);
     }
 
-    /// GPU time of each pass of the last submitted frame (waits for it); `None` without
-    /// timestamp support.
-    pub fn read_timings(&self) -> Option<PassTimings> {
-        self.timer.as_ref()?.read(&self.device)
+    /// Ends the frame for the timings: call once the encoder [`Self::render`] recorded into
+    /// has been submitted.
+    pub fn end_frame(&mut self) {
+        self.profiler.end_frame();
+    }
+
+    /// GPU time of each pass of the newest finished frame, without waiting for the GPU: a
+    /// frame or more behind the last one submitted, `None` until one has finished (and always
+    /// without timestamp support). For a render loop.
+    pub fn poll_timings(&mut self) -> Option<PassTimings> {
+        self.profiler.poll(&self.device, &self.queue)
+    }
+
+    /// GPU time of each pass of the last frame ended with [`Self::end_frame`], waiting for it;
+    /// `None` without timestamp support.
+    pub fn read_timings(&mut self) -> Option<PassTimings> {
+        self.profiler.wait(&self.device, &self.queue)
+    }
+
+    /// Whether the passes are timed (the device has timestamp queries).
+    pub fn has_timestamps(&self) -> bool {
+        self.profiler.has_timestamps()
     }
 }
 

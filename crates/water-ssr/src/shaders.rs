@@ -14,6 +14,8 @@ pub const GERSTNER: &str = include_str!("../shaders/gerstner.wgsl");
 pub const BOAT: &str = include_str!("../shaders/boat.wgsl");
 /// The skybox pass.
 pub const SKY: &str = include_str!("../shaders/sky.wgsl");
+/// The water mesh's vertices from the vertex index.
+pub const WATER_MESH: &str = include_str!("../shaders/water_mesh.wgsl");
 /// The water surface pass: position and normal targets.
 pub const WATER_SURFACE: &str = include_str!("../shaders/water_surface.wgsl");
 /// The water shading pass.
@@ -48,6 +50,9 @@ pub fn constants() -> String {
     for m in TraceMethod::ALL {
         out += &format!("const METHOD_{}: u32 = {}u;\n", m.name().to_uppercase(), m.code());
     }
+    for (name, kind) in crate::scene::water_mesh::mesh_kind::ALL {
+        out += &format!("const {name}: u32 = {kind}u;\n");
+    }
     out
 }
 
@@ -71,7 +76,7 @@ pub fn sky_module() -> String {
 
 /// Complete module source of the water surface pass.
 pub fn water_surface_module() -> String {
-    module(&[COMMON, GERSTNER, WATER_SURFACE])
+    module(&[COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
 }
 
 /// Complete module source of the water shading pass.

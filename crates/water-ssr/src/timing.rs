@@ -1,4 +1,5 @@
-//! Per-pass GPU time from timestamp queries, as the seed printed its frame time.
+//! Per-pass GPU time from timestamp queries (through wgpu-profiler), as the seed printed its
+//! frame time.
 
 /// GPU milliseconds spent in each pass of one frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,78 +20,111 @@ impl PassTimings {
     }
 }
 
-/// Timestamp queries written at the start and end of each named render or compute pass.
-pub struct GpuTimer {
-    names: Vec<&'static str>,
-    queries: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    readback: wgpu::Buffer,
-    period_ns: f64,
+/// Per-pass GPU timestamps through [`wgpu_profiler`]: one pass query per timed pass, resolved
+/// into the frame's encoder; results come back a frame or more later without stalling
+/// ([`Self::poll`]), or at once by waiting for the GPU ([`Self::wait`]). Without
+/// `TIMESTAMP_QUERY` the profiler records nothing and both return `None`.
+pub struct FrameProfiler {
+    profiler: wgpu_profiler::GpuProfiler,
+    timestamps: bool,
+    /// Frames ended but not yet read back.
+    pending: usize,
+    /// Whether one overflow of the profiler's pending frames was reported already.
+    warned: bool,
 }
 
-impl GpuTimer {
-    /// A timer for `names` passes; `None` when the device lacks `TIMESTAMP_QUERY`.
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, names: &[&'static str]) -> Option<Self> {
-        if !device.features().contains(wgpu::Features::TIMESTAMP_QUERY) {
+/// Frames the profiler keeps in flight before the oldest must have been read.
+const MAX_PENDING_FRAMES: usize = 4;
+
+impl FrameProfiler {
+    /// A profiler for `device`, timing when it has `TIMESTAMP_QUERY`.
+    pub fn new(device: &wgpu::Device) -> Self {
+        let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let settings = wgpu_profiler::GpuProfilerSettings {
+            enable_timer_queries: timestamps,
+            enable_debug_groups: false,
+            max_num_pending_frames: MAX_PENDING_FRAMES,
+        };
+        let profiler = wgpu_profiler::GpuProfiler::new(device, settings).expect("these settings are valid");
+        Self { profiler, timestamps, pending: 0, warned: false }
+    }
+
+    /// Whether passes are timed at all.
+    pub fn has_timestamps(&self) -> bool {
+        self.timestamps
+    }
+
+    /// Opens the query of one pass, recorded next into `encoder`; close it with [`Self::end`].
+    pub fn begin(&self, name: &'static str, encoder: &mut wgpu::CommandEncoder) -> wgpu_profiler::GpuProfilerQuery {
+        self.profiler.begin_pass_query(name, encoder)
+    }
+
+    /// Closes a query of [`Self::begin`] once its pass is recorded.
+    pub fn end(&self, encoder: &mut wgpu::CommandEncoder, query: wgpu_profiler::GpuProfilerQuery) {
+        self.profiler.end_query(encoder, query);
+    }
+
+    /// Resolves this frame's queries into `encoder`, after its last timed pass.
+    pub fn resolve(&mut self, encoder: &mut wgpu::CommandEncoder) {
+        self.profiler.resolve_queries(encoder);
+    }
+
+    /// Ends the frame; call after the encoder of [`Self::resolve`] was submitted. When the
+    /// caller has not read back [`MAX_PENDING_FRAMES`] frames, the oldest is dropped, and this
+    /// is logged once.
+    pub fn end_frame(&mut self) {
+        match self.profiler.end_frame() {
+            Ok(()) => self.pending += 1,
+            Err(e) if !self.warned => {
+                log::info!("GPU pass timings dropped: {e}");
+                self.warned = true;
+            }
+            Err(_) => {}
+        }
+    }
+
+    /// The newest finished frame's timings, without waiting: `None` when no ended frame has
+    /// finished on the GPU yet (or without timestamps).
+    pub fn poll(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Option<PassTimings> {
+        let _ = device.poll(wgpu::PollType::Poll);
+        self.drain(queue)
+    }
+
+    /// Waits for every ended frame and returns the last one's timings.
+    pub fn wait(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Option<PassTimings> {
+        device.poll(wgpu::PollType::wait_indefinitely()).ok()?;
+        self.drain(queue)
+    }
+
+    fn drain(&mut self, queue: &wgpu::Queue) -> Option<PassTimings> {
+        let mut newest = None;
+        while let Some(results) = self.profiler.process_finished_frame(queue.get_timestamp_period()) {
+            self.pending = self.pending.saturating_sub(1);
+            newest = PassTimings::from_results(&results).or(newest);
+        }
+        newest
+    }
+}
+
+impl PassTimings {
+    /// The timings of one frame's top-level queries, in recording order; `None` when any
+    /// query has no time (timestamps off).
+    fn from_results(results: &[wgpu_profiler::GpuTimerQueryResult]) -> Option<Self> {
+        let label = |r: &wgpu_profiler::GpuTimerQueryResult| crate::renderer::FramePass::from_name(&r.label);
+        let mut times: Vec<(crate::renderer::FramePass, std::ops::Range<f64>)> =
+            results.iter().map(|r| Some((label(r)?, r.time.clone()?))).collect::<Option<_>>()?;
+        // In recording order, whatever order the queries were closed in.
+        times.sort_by_key(|(pass, _)| *pass as usize);
+        let first = times.iter().map(|t| t.1.start).fold(f64::INFINITY, f64::min);
+        let last = times.iter().map(|t| t.1.end).fold(f64::NEG_INFINITY, f64::max);
+        if times.is_empty() {
             return None;
         }
-        let count = 2 * names.len() as u32;
-        let bytes = u64::from(count) * 8;
-        let queries =
-            device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("GpuTimer::queries"), ty: wgpu::QueryType::Timestamp, count });
-        let buffer = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: bytes, usage, mapped_at_creation: false })
-        };
-        let resolve = buffer("GpuTimer::resolve", wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC);
-        let readback = buffer("GpuTimer::readback", wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
-        Some(Self { names: names.to_vec(), queries, resolve, readback, period_ns: f64::from(queue.get_timestamp_period()) })
-    }
-
-    /// Timestamp writes for pass number `index` (its position in `names`).
-    pub fn pass(&self, index: usize) -> wgpu::RenderPassTimestampWrites<'_> {
-        wgpu::RenderPassTimestampWrites {
-            query_set: &self.queries,
-            beginning_of_pass_write_index: Some(2 * index as u32),
-            end_of_pass_write_index: Some(2 * index as u32 + 1),
-        }
-    }
-
-    /// Timestamp writes for compute pass number `index` (its position in `names`).
-    pub fn compute_pass(&self, index: usize) -> wgpu::ComputePassTimestampWrites<'_> {
-        wgpu::ComputePassTimestampWrites {
-            query_set: &self.queries,
-            beginning_of_pass_write_index: Some(2 * index as u32),
-            end_of_pass_write_index: Some(2 * index as u32 + 1),
-        }
-    }
-
-    /// Records the copy of this frame's timestamps to the readback buffer.
-    pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.resolve_query_set(&self.queries, 0..2 * self.names.len() as u32, &self.resolve, 0);
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
-    }
-
-    /// Waits for the last submitted frame and returns its pass times.
-    pub fn read(&self, device: &wgpu::Device) -> Option<PassTimings> {
-        let slice = self.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        device.poll(wgpu::PollType::wait_indefinitely()).ok()?;
-        rx.recv().ok()?.ok()?;
-        let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&slice.get_mapped_range().ok()?);
-        self.readback.unmap();
-        let passes = self
-            .names
-            .iter()
-            .enumerate()
-            .map(|(i, &name)| (name, ticks[2 * i + 1].saturating_sub(ticks[2 * i]) as f64 * self.period_ns * 1e-6))
-            .collect();
-        let first = ticks.iter().step_by(2).copied().min().unwrap_or(0);
-        let last = ticks.iter().skip(1).step_by(2).copied().max().unwrap_or(0);
-        let ms = |t: u64| t.saturating_sub(first) as f64 * self.period_ns * 1e-6;
-        let starts_ms = ticks.iter().step_by(2).map(|&t| ms(t)).collect();
-        Some(PassTimings { passes, starts_ms, span_ms: ms(last) })
+        let ms = |s: f64| s * 1e3;
+        Some(Self {
+            passes: times.iter().map(|(pass, t)| (pass.name(), ms(t.end - t.start))).collect(),
+            starts_ms: times.iter().map(|(_, t)| ms(t.start - first)).collect(),
+            span_ms: ms(last - first),
+        })
     }
 }

@@ -74,3 +74,39 @@ fn invalid_settings_are_refused_by_the_renderer() {
     assert!(matches!(Renderer::new(&ctx, config, scene, SsrSettings::default()), Err(water_ssr::RendererError::EmptyMesh)));
     common::assert_clean(&ctx);
 }
+
+/// The render loop's timings (wgpu-profiler): frames are ended without waiting, several stay
+/// in flight, and the newest finished one is read back late; every pass is named in
+/// recording order, and they fit in the frame's span.
+#[test]
+fn pass_timings_are_read_back_without_waiting_and_in_order() {
+    let ctx = context();
+    let config = RendererConfig { size: (96, 64), output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
+    let target = Offscreen::new(&ctx.device, (96, 64)).unwrap();
+    let submit = |renderer: &mut Renderer| {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        renderer.render(&mut encoder, target.view(), &frame());
+        ctx.queue.submit([encoder.finish()]);
+        renderer.end_frame();
+    };
+    // Three frames in flight, none read: nothing blocks and nothing is lost.
+    for _ in 0..3 {
+        submit(&mut renderer);
+        let _ = renderer.poll_timings();
+    }
+    if !renderer.has_timestamps() {
+        assert!(renderer.read_timings().is_none(), "no timings without timestamp queries");
+        return;
+    }
+    let t = renderer.read_timings().expect("the last frame's timings once the GPU is done");
+    let names: Vec<&str> = t.passes.iter().map(|p| p.0).collect();
+    assert_eq!(names, water_ssr::PASS_NAMES, "every pass, in recording order");
+    assert_eq!(t.starts_ms.len(), t.passes.len());
+    assert!(t.starts_ms.windows(2).all(|w| w[0] <= w[1]), "passes start in recording order: {:?}", t.starts_ms);
+    for ((name, ms), start) in t.passes.iter().zip(&t.starts_ms) {
+        assert!(*ms >= 0.0 && start + ms <= t.span_ms + 1e-6, "{name}: {start} + {ms} ms within the span {}", t.span_ms);
+    }
+    assert!(renderer.poll_timings().is_none(), "every ended frame was read: nothing newer");
+    common::assert_clean(&ctx);
+}

@@ -232,7 +232,13 @@ impl Viewer {
         self.window.pre_present_notify();
         self.ctx.queue.present(frame);
 
-        let (a, b) = if has_scene { self.scene.read_timings() } else { (None, None) };
+        // Read back without stalling: the times shown are a frame or more old.
+        let (a, b) = if has_scene {
+            self.scene.end_frame();
+            self.scene.poll_timings()
+        } else {
+            (None, None)
+        };
         self.stats.push(f64::from(interval) * 1000.0, a.as_ref(), b.as_ref());
         if let Some(shot) = shot {
             self.save_screenshot(&shot)?;

@@ -197,9 +197,18 @@ impl SceneView {
         }
     }
 
-    /// GPU times of the last submitted frame of each side (waits for it).
-    pub fn read_timings(&self) -> (Option<PassTimings>, Option<PassTimings>) {
-        (self.a.renderer.read_timings(), self.b.as_ref().and_then(|b| b.renderer.read_timings()))
+    /// Ends the frame on each side's timings; call after submitting the frame's encoder.
+    pub fn end_frame(&mut self) {
+        self.a.renderer.end_frame();
+        if let Some(b) = &mut self.b {
+            b.renderer.end_frame();
+        }
+    }
+
+    /// GPU times of each side's newest finished frame, without waiting for the GPU (a frame
+    /// or more late; `None` until one has finished).
+    pub fn poll_timings(&mut self) -> (Option<PassTimings>, Option<PassTimings>) {
+        (self.a.renderer.poll_timings(), self.b.as_mut().and_then(|b| b.renderer.poll_timings()))
     }
 }
 

@@ -15,9 +15,14 @@ pub struct WaterGrid {
 /// Maps `s` in [-1, 1] to a coordinate in [-extent, extent] that is linear near 0 and
 /// exponential outwards: `sign(s) * w * (e^(k|s|) - 1)` with `w (e^k - 1) = extent`.
 fn spread(s: f32, extent: f32) -> f32 {
-    let k = (extent / 2.0).ln().clamp(0.01, 7.0);
-    let w = extent / k.exp_m1();
+    let (k, w) = spread_constants(extent);
     s.signum() * w * (k * s.abs()).exp_m1()
+}
+
+/// `k` and `w` of [`spread`] for `extent` (`water_mesh.wgsl` receives them).
+pub(crate) fn spread_constants(extent: f32) -> (f32, f32) {
+    let k = (extent / 2.0).ln().clamp(0.01, 7.0);
+    (k, extent / k.exp_m1())
 }
 
 /// The grid with `resolution` cells per side over `[-extent, extent]^2`.

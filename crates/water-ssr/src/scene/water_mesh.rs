@@ -6,6 +6,10 @@
 //! the view is drawn. [`WaterMeshKind::Fixed`] is the older world-space grid of
 //! [`super::water_grid`], kept for comparison.
 //!
+//! The GPU builds the same vertices in its vertex shader from the vertex index and the few
+//! numbers of [`MeshUniform`] (`shaders/water_mesh.wgsl`, the same formulas in the same
+//! order); the CPU builds them with [`MeshView::mesh`] for the reference and the tests.
+//!
 //! Each vertex carries the world size of its cell. Waves shorter than about two cells cannot
 //! be sampled by the mesh and fade out of the displacement ([`crate::waves::fade`]); the
 //! per-pixel normal keeps them (Bruneton et al. 2010). The GPU, the floating boat and the
@@ -26,7 +30,7 @@ pub const MAX_MARGIN: f32 = 0.5;
 /// way to the fixed grid: a grid projected from the plane itself degenerates.
 pub const MIN_PROJECTED_EYE_HEIGHT: f32 = 0.05;
 
-/// One water vertex, as the surface pass's vertex buffer holds it.
+/// One water vertex, as `water_mesh.wgsl` builds it on the GPU (`struct MeshVertex`).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct MeshVertex {
@@ -35,6 +39,47 @@ pub struct MeshVertex {
     /// World size of the vertex's cell in metres: waves shorter than two cells fade out of
     /// its displacement. Zero means no fading.
     pub cell: f32,
+}
+
+/// Values of [`MeshUniform::kind`]; the WGSL constants of the same names are generated from
+/// these ([`crate::shaders::constants`]).
+pub mod mesh_kind {
+    /// The projected grid.
+    pub const PROJECTED: u32 = 0;
+    /// The fixed grid.
+    pub const FIXED: u32 = 1;
+    /// Every kind, with its WGSL name.
+    pub const ALL: [(&str, u32); 2] = [("MESH_PROJECTED", PROJECTED), ("MESH_FIXED", FIXED)];
+}
+
+/// `struct Mesh` in `water_mesh.wgsl`: what the vertex shader needs to build every vertex of
+/// a [`MeshView`] from its index.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MeshUniform {
+    /// Projected: the eye (xyz).
+    pub eye: [f32; 4],
+    /// Projected: the camera's unit forward, right and up axes (xyz).
+    pub forward: [f32; 4],
+    /// See `forward`.
+    pub right: [f32; 4],
+    /// See `forward`.
+    pub up: [f32; 4],
+    /// Projected: tan of half the horizontal and vertical fields of view, the reach in
+    /// metres, unused.
+    pub tan_reach: [f32; 4],
+    /// Projected: NDC x of the first and last columns, NDC y of the first and last rows.
+    pub range: [f32; 4],
+    /// Fixed: the spacing constants `k` and `w` of [`super::water_grid`], unused, unused.
+    pub spread: [f32; 4],
+    /// Cells per row.
+    pub columns: u32,
+    /// Rows of cells.
+    pub rows: u32,
+    /// [`mesh_kind`].
+    pub kind: u32,
+    /// Padding to 16 bytes.
+    pub _pad: u32,
 }
 
 /// Cells across and down a row-major grid of `(columns + 1) * (rows + 1)` vertices.
@@ -128,6 +173,43 @@ impl MeshView {
                 WaterMesh { vertices, shape: GridShape { columns: resolution, rows: resolution } }
             }
             Self::Projected(p) => p.mesh(),
+        }
+    }
+
+    /// The uniform from which the GPU builds this mesh's vertices.
+    pub fn uniform(&self) -> MeshUniform {
+        match *self {
+            Self::Fixed { resolution, extent } => {
+                let (k, w) = super::water_grid::spread_constants(extent);
+                MeshUniform {
+                    spread: [k, w, 0.0, 0.0],
+                    columns: resolution,
+                    rows: resolution,
+                    kind: mesh_kind::FIXED,
+                    ..MeshUniform::zeroed()
+                }
+            }
+            Self::Projected(p) => MeshUniform {
+                eye: p.eye.extend(0.0).to_array(),
+                forward: p.forward.extend(0.0).to_array(),
+                right: p.right.extend(0.0).to_array(),
+                up: p.up.extend(0.0).to_array(),
+                tan_reach: [p.tan_half.x, p.tan_half.y, p.reach, 0.0],
+                range: [p.x_range.x, p.x_range.y, p.y_range.x, p.y_range.y],
+                spread: [0.0; 4],
+                columns: p.columns,
+                rows: p.rows,
+                kind: mesh_kind::PROJECTED,
+                _pad: 0,
+            },
+        }
+    }
+
+    /// This view's grid: what to draw of the [`Self::capacity`] grid's indices.
+    pub fn shape(&self) -> GridShape {
+        match *self {
+            Self::Fixed { resolution, .. } => GridShape { columns: resolution, rows: resolution },
+            Self::Projected(p) => GridShape { columns: p.columns, rows: p.rows },
         }
     }
 
@@ -285,6 +367,18 @@ mod tests {
             MeshView::Projected(p) => p,
             other => panic!("expected a projected grid, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn the_uniform_mirrors_the_wgsl_struct() {
+        // Seven vec4s and four u32s: 16-byte aligned, as `struct Mesh` in water_mesh.wgsl.
+        assert_eq!(std::mem::size_of::<MeshUniform>(), 128);
+        let view = MeshView::new(&WaterSettings::default(), &Camera::default(), (320, 180));
+        let u = view.uniform();
+        assert_eq!((u.kind, u.columns, u.rows), (mesh_kind::PROJECTED, view.shape().columns, view.shape().rows));
+        let fixed = WaterSettings { mesh: WaterMeshKind::Fixed, ..WaterSettings::default() };
+        let u = MeshView::new(&fixed, &Camera::default(), (320, 180)).uniform();
+        assert_eq!((u.kind, u.columns, u.rows), (mesh_kind::FIXED, 512, 512));
     }
 
     #[test]

@@ -3,36 +3,29 @@
 
 use wgpu::util::DeviceExt;
 
-use crate::scene::{GridShape, MeshVertex, MeshView};
+use crate::scene::water_mesh::MeshUniform;
+use crate::scene::{GridShape, MeshView};
 
 use crate::passes::{color_attachment, depth_attachment, depth_state, opaque, texture_entry_for, uniform_buffer, uniform_entry};
 use crate::targets::{NORMAL_FORMAT, POSITION_FORMAT};
 use crate::uniforms::{CameraUniform, WaterUniform};
 
-/// What a set of mesh buffers was built for: buffers are rebuilt only when this changes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum MeshKey {
-    /// The fixed grid, uploaded once.
-    Fixed { resolution: u32, extent: f32 },
-    /// Projected grids of at most this shape, vertices uploaded every frame.
-    Projected(GridShape),
-}
-
-/// The mesh's GPU buffers and how much of them this frame draws.
-struct MeshBuffers {
-    key: MeshKey,
-    vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    index_count: u32,
+/// The mesh's index buffer, for grids of at most `shape`, and how much of it this frame
+/// draws. The vertex shader builds the vertices from their index: no vertex buffer.
+struct MeshIndices {
+    shape: GridShape,
+    buffer: wgpu::Buffer,
+    count: u32,
 }
 
 /// Draws the water mesh into the position and normal targets and a depth target.
 pub struct WaterSurfacePass {
     camera: wgpu::Buffer,
     water: wgpu::Buffer,
+    mesh_uniform: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
-    mesh: Option<MeshBuffers>,
+    indices: Option<MeshIndices>,
 }
 
 /// Where the surface pass draws.
@@ -55,6 +48,7 @@ impl WaterSurfacePass {
                 uniform_entry(0, stages),
                 uniform_entry(1, stages),
                 texture_entry_for(wgpu::ShaderStages::FRAGMENT, 2, wgpu::TextureSampleType::Depth, wgpu::TextureViewDimension::D2),
+                uniform_entry(3, wgpu::ShaderStages::VERTEX),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -73,11 +67,7 @@ impl WaterSurfacePass {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32],
-                })],
+                buffers: &[],
             },
             primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
             depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
@@ -94,9 +84,10 @@ impl WaterSurfacePass {
         Self {
             camera: uniform_buffer::<CameraUniform>(device, "WaterSurfacePass::camera"),
             water: uniform_buffer::<WaterUniform>(device, "WaterSurfacePass::water"),
+            mesh_uniform: uniform_buffer::<MeshUniform>(device, "WaterSurfacePass::mesh"),
             layout,
             pipeline,
-            mesh: None,
+            indices: None,
         }
     }
 
@@ -109,39 +100,29 @@ impl WaterSurfacePass {
                 wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: self.water.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(clip_depth) },
+                wgpu::BindGroupEntry { binding: 3, resource: self.mesh_uniform.as_entire_binding() },
             ],
         })
     }
 
-    /// Uploads this frame's camera and waves and the mesh for `view`, rebuilding the mesh
-    /// buffers when the kind of mesh or its largest shape changed.
+    /// Uploads this frame's camera, waves and mesh for `view`, rebuilding the index buffer
+    /// when the largest grid of the view's kind and size changed.
     pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, uniforms: (&CameraUniform, &WaterUniform), view: &MeshView) {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(uniforms.0));
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(uniforms.1));
-        let key = match *view {
-            MeshView::Fixed { resolution, extent } => MeshKey::Fixed { resolution, extent },
-            MeshView::Projected(_) => MeshKey::Projected(view.capacity()),
-        };
-        let rebuild = self.mesh.as_ref().is_none_or(|m| m.key != key);
-        if let MeshKey::Fixed { .. } = key {
-            if rebuild {
-                let mesh = view.mesh();
-                self.mesh = Some(mesh_buffers(device, key, bytemuck::cast_slice(&mesh.vertices), mesh.shape));
-            }
-            return;
-        }
+        queue.write_buffer(&self.mesh_uniform, 0, bytemuck::bytes_of(&view.uniform()));
         let capacity = view.capacity();
-        if rebuild {
-            let zeros = vec![0u8; capacity.vertex_count() * std::mem::size_of::<MeshVertex>()];
-            self.mesh = Some(mesh_buffers(device, key, &zeros, capacity));
+        if self.indices.as_ref().is_none_or(|m| m.shape != capacity) {
+            let indices = capacity.indices();
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("WaterSurfacePass::mesh_indices"),
+                contents: bytemuck::cast_slice(&indices),
+                usage: wgpu::BufferUsages::INDEX,
+            });
+            self.indices = Some(MeshIndices { shape: capacity, buffer, count: 0 });
         }
-        let mesh = view.mesh();
-        let buffers = self.mesh.as_mut().expect("built above");
-        if !mesh.vertices.is_empty() {
-            queue.write_buffer(&buffers.vertices, 0, bytemuck::cast_slice(&mesh.vertices));
-        }
-        // Row-major: this frame's rows are a prefix of the capacity's indices.
-        buffers.index_count = mesh.shape.index_count() as u32;
+        // Row-major: this view's rows are a prefix of the capacity's indices.
+        self.indices.as_mut().expect("built above").count = view.shape().index_count() as u32;
     }
 
     /// Draws the mesh of the last [`Self::prepare`].
@@ -161,25 +142,10 @@ impl WaterSurfacePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(mesh) = self.mesh.as_ref().filter(|m| m.index_count > 0) else { return };
+        let Some(indices) = self.indices.as_ref().filter(|m| m.count > 0) else { return };
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, group, &[]);
-        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-    }
-}
-
-/// Vertex and index buffers for a grid of `shape`, the vertices initialised from `vertices`.
-fn mesh_buffers(device: &wgpu::Device, key: MeshKey, vertices: &[u8], shape: GridShape) -> MeshBuffers {
-    let init = |label: &str, contents: &[u8], usage| {
-        device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-    };
-    let indices = shape.indices();
-    MeshBuffers {
-        key,
-        vertices: init("WaterSurfacePass::mesh_vertices", vertices, wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST),
-        indices: init("WaterSurfacePass::mesh_indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
-        index_count: indices.len() as u32,
+        pass.set_index_buffer(indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..indices.count, 0, 0..1);
     }
 }
