@@ -28,6 +28,8 @@ pub const SSR_LINEAR: &str = include_str!("../shaders/ssr/linear.wgsl");
 pub const SSR_DDA: &str = include_str!("../shaders/ssr/dda.wgsl");
 /// Hi-Z traversal.
 pub const SSR_HIZ: &str = include_str!("../shaders/ssr/hiz.wgsl");
+/// Picks the trace pass's method.
+pub const SSR_DISPATCH: &str = include_str!("../shaders/ssr/dispatch.wgsl");
 /// The trace pass's entry point and hit validation.
 pub const SSR_TRACE: &str = include_str!("../shaders/ssr/trace.wgsl");
 /// The half-resolution trace's upsample.
@@ -84,14 +86,11 @@ pub fn water_shade_module() -> String {
     module(&[COMMON, GERSTNER, WATER_SHADE])
 }
 
-/// Complete module source of the trace pass for `method`.
+/// Complete module source of the trace pass for `method`: every method's file, and the
+/// constant `TRACE_METHOD` that picks one (`ssr/dispatch.wgsl`).
 pub fn ssr_trace_module(method: TraceMethod) -> String {
-    let tracer = match method {
-        TraceMethod::Linear => SSR_LINEAR,
-        TraceMethod::Dda => SSR_DDA,
-        TraceMethod::HiZ => SSR_HIZ,
-    };
-    module(&[COMMON, SSR_PYRAMID_LAYOUT, SSR_COMMON, tracer, SSR_TRACE])
+    let pick = format!("const TRACE_METHOD: u32 = {}u;\n", method.code());
+    module(&[&pick, COMMON, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
 }
 
 /// Complete module source of the half-resolution upsample pass.

@@ -27,10 +27,10 @@ impl PassTimings {
 pub struct FrameProfiler {
     profiler: wgpu_profiler::GpuProfiler,
     timestamps: bool,
-    /// Frames ended but not yet read back.
-    pending: usize,
     /// Whether one overflow of the profiler's pending frames was reported already.
     warned: bool,
+    /// The newest frame read back so far.
+    latest: Option<PassTimings>,
 }
 
 /// Frames the profiler keeps in flight before the oldest must have been read.
@@ -46,7 +46,7 @@ impl FrameProfiler {
             max_num_pending_frames: MAX_PENDING_FRAMES,
         };
         let profiler = wgpu_profiler::GpuProfiler::new(device, settings).expect("these settings are valid");
-        Self { profiler, timestamps, pending: 0, warned: false }
+        Self { profiler, timestamps, warned: false, latest: None }
     }
 
     /// Whether passes are timed at all.
@@ -73,34 +73,37 @@ impl FrameProfiler {
     /// caller has not read back [`MAX_PENDING_FRAMES`] frames, the oldest is dropped, and this
     /// is logged once.
     pub fn end_frame(&mut self) {
-        match self.profiler.end_frame() {
-            Ok(()) => self.pending += 1,
-            Err(e) if !self.warned => {
+        if let Err(e) = self.profiler.end_frame() {
+            if !self.warned {
                 log::info!("GPU pass timings dropped: {e}");
                 self.warned = true;
             }
-            Err(_) => {}
         }
     }
 
-    /// The newest finished frame's timings, without waiting: `None` when no ended frame has
-    /// finished on the GPU yet (or without timestamps).
+    /// The timings of the newest frame that finished on the GPU since the last call, without
+    /// waiting: `None` when none has (or without timestamps).
     pub fn poll(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Option<PassTimings> {
         let _ = device.poll(wgpu::PollType::Poll);
         self.drain(queue)
     }
 
-    /// Waits for every ended frame and returns the last one's timings.
+    /// Waits for every ended frame and returns the last one's timings, whether or not a
+    /// [`Self::poll`] already returned them.
     pub fn wait(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Option<PassTimings> {
         device.poll(wgpu::PollType::wait_indefinitely()).ok()?;
-        self.drain(queue)
+        self.drain(queue);
+        self.latest.clone()
     }
 
+    /// Reads back every finished frame; returns the newest of them, if any.
     fn drain(&mut self, queue: &wgpu::Queue) -> Option<PassTimings> {
         let mut newest = None;
         while let Some(results) = self.profiler.process_finished_frame(queue.get_timestamp_period()) {
-            self.pending = self.pending.saturating_sub(1);
             newest = PassTimings::from_results(&results).or(newest);
+        }
+        if newest.is_some() {
+            self.latest.clone_from(&newest);
         }
         newest
     }

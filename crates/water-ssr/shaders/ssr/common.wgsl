@@ -4,7 +4,8 @@
 // the water surface pass), the scene's depth and camera-facing normals, and the scene depth's
 // min pyramid, and writes one reflection texel per pixel: hit UV, confidence and hit
 // distance, plus the number of depth fetches made. Each method file defines
-// `trace_ray(origin, dir, texel) -> Hit`; `ssr/trace.wgsl` validates the hit and stores it.
+// `<method>_trace_ray(origin, dir, texel) -> Hit`; `ssr/dispatch.wgsl` picks one as
+// `trace_ray`, and `ssr/trace.wgsl` validates the hit and stores it.
 // Needs common.wgsl, ssr/pyramid_layout.wgsl and the generated constants (`SSR_*`).
 
 struct Ssr {

@@ -64,7 +64,7 @@ fn dda_crossing(ray: DdaRay, surface: f32, lo: f32, hi: f32) -> f32 {
     return clamp(-(ray.q0.z + surface * ray.k0) / den, lo, hi);
 }
 
-fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
+fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     var hit: Hit;
     let size = screen_size();
     let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);

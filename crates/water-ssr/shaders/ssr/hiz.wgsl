@@ -12,7 +12,8 @@
 // - behind the stored depth at the finest level it has hit, if by at most `thickness`;
 //   a ray that passed behind a thicker surface steps on beside it at the finest level.
 // The first `hiz_start_steps` cells are walked at the finest level, for contact hits next
-// to the origin; `max_iterations` caps the loop.
+// to the origin; `max_iterations` caps the loop. Rays toward the eye never get here:
+// ssr/dispatch.wgsl gives them to the DDA.
 
 // The ray: start (uv, z) and its change over the whole segment t in [0, 1].
 struct HizRay {
@@ -49,7 +50,7 @@ fn hiz_finest_test(p: vec3<f32>, exit_z: f32, hit: ptr<function, Hit>) -> bool {
     return true;
 }
 
-fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
+fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     var hit: Hit;
     let size = screen_size();
     let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);

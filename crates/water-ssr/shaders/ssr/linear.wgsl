@@ -19,7 +19,7 @@ fn linear_scene_z(uv: vec2<f32>) -> f32 {
     return view_z_from_depth(camera.inv_proj, uv, textureLoad(scene_depth, texel_at(uv), 0));
 }
 
-fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
+fn linear_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     var hit: Hit;
     var step = dir * ssr.step_size;
     var p = origin;
