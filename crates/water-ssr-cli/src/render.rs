@@ -71,13 +71,16 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
     let target = Offscreen::new(&ctx.device, size)?;
 
     let mut totals: Vec<Vec<f64>> = Vec::new();
+    // Drawn only on a terminal, and only for a run long enough to wait for.
+    let progress = if a.frames > 1 { indicatif::ProgressBar::new(u64::from(a.frames)) } else { indicatif::ProgressBar::hidden() };
+    progress.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames").expect("a valid template"));
     for i in 0..a.frames {
         let frame = FrameInput { camera, time: a.time + i as f32 / 60.0 };
         let start = std::time::Instant::now();
         match target.render(&ctx, &mut renderer, &frame)? {
             Some(t) => {
                 let parts: Vec<String> = t.passes.iter().map(|(n, ms)| format!("{n} {ms:.3}")).collect();
-                println!("frame {:>4}/{}: {} | total {:.3} ms", i + 1, a.frames, parts.join(" "), t.total_ms());
+                progress.suspend(|| println!("frame {:>4}/{}: {} | total {:.3} ms", i + 1, a.frames, parts.join(" "), t.total_ms()));
                 totals.push(t.passes.iter().map(|p| p.1).chain([t.total_ms()]).collect());
             }
             None => {
@@ -85,10 +88,13 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
                     eprintln!("this adapter has no timestamp queries: frame times are CPU wall time from submit to finish, no pass times");
                 }
                 ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
-                println!("frame {:>4}/{}: wall {:.3} ms", i + 1, a.frames, start.elapsed().as_secs_f64() * 1e3);
+                let wall = start.elapsed().as_secs_f64() * 1e3;
+                progress.suspend(|| println!("frame {:>4}/{}: wall {wall:.3} ms", i + 1, a.frames));
             }
         }
+        progress.inc(1);
     }
+    progress.finish_and_clear();
     if !totals.is_empty() {
         print_summary(&totals);
     }

@@ -91,23 +91,30 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let size = (a.width, a.height);
     let total = cases.len() * methods.len();
     let mut rows = Vec::with_capacity(total);
+    // Drawn only on a terminal; the result lines print above it either way.
+    let progress = indicatif::ProgressBar::new(total as u64);
+    progress.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("a valid template"));
     for case in &cases {
         let mut scene = case.scene(&resolved.scene).map_err(|e| UsageError(e.to_string()))?;
         if a.scene.flat {
             scene.water = scene.water.flat();
         }
         let camera = case.camera();
+        progress.set_message(format!("{}: reference", case.name));
         let start = Instant::now();
         let reference = water_ssr_reference::render(&scene, &camera, case.time, size)
             .with_context(|| format!("case `{}`: the reference render failed", case.name))?;
         let reference_ms = start.elapsed().as_secs_f64() * 1e3;
         for &method in &methods {
+            progress.set_message(format!("{}: {}", case.name, method.name()));
             let job = Job { case, scene: &scene, camera, reference: &reference, reference_ms, method };
             let row = judge(&ctx, &job, &resolved.ssr, heat_maps.get(rows.len()).map(PathBuf::as_path), a.force)?;
-            eprintln!("{}", progress_line(rows.len() + 1, total, &row));
+            progress.suspend(|| eprintln!("{}", progress_line(rows.len() + 1, total, &row)));
+            progress.inc(1);
             rows.push(row);
         }
     }
+    progress.finish_and_clear();
     println!("{}", table(&rows));
     write_results(&a, &ctx, &rows, &cases, &methods, &resolved.ssr)?;
     if ctx.error_count() > 0 {
