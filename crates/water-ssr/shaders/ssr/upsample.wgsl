@@ -1,16 +1,17 @@
 // ssr/upsample.wgsl: half-resolution reflections brought back to full resolution
 // (docs/method.md, "Half-resolution tracing").
 //
-// A joint bilateral upsample (Kopf et al. 2007, as used for SSR by FidelityFX SSSR and Godot):
-// each full-resolution water pixel blends the four half-resolution samples around it, each
-// weighed by its bilinear weight, by how close the traced point lies to this pixel's tangent
-// plane (so that water receding toward the horizon, whose depth changes fast from pixel to
-// pixel, still counts as one surface), and by how well their water normals agree. Samples
-// traced on something other than visible water carry no weight, so a reflection never
-// crosses the hull's edge; where every weight vanishes (a depth edge), the valid sample most
-// like this pixel is taken. Hit UVs and
-// distances are averaged weighed by confidence, so a miss lowers the confidence without
-// pulling the UV. Needs common.wgsl.
+// A joint bilateral upsample (Kopf et al. 2007): each full-resolution water pixel blends the
+// four half-resolution samples around it, each weighed by its bilinear weight, by how close
+// the traced point lies to this pixel's tangent plane (so that water receding toward the
+// horizon, whose depth changes fast from pixel to pixel, still counts as one surface) and by
+// how well their water normals agree. Samples traced on something other than visible water
+// carry no weight, so a reflection never crosses the hull's edge; where every weight vanishes
+// (a depth edge), the valid sample most like this pixel is taken. Each sample's hit UV is
+// first moved from the pixel it traced to this one along the hits' screen gradient, estimated
+// from the four samples: a low camera's reflections move fast from pixel to pixel, and without
+// the move they came out a pixel off. Hit UVs and distances are averaged weighed by
+// confidence, so a miss lowers the confidence without pulling the UV. Needs common.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 
