@@ -50,7 +50,10 @@ pub fn parse_method(s: &str) -> Result<TraceMethod, String> {
 
 /// Parses a trace resolution name.
 pub fn parse_resolution(s: &str) -> Result<TraceResolution, String> {
-    TraceResolution::from_name(s).ok_or_else(|| format!("unknown trace resolution `{s}`; known: full, half"))
+    TraceResolution::from_name(s).ok_or_else(|| {
+        let known: Vec<&str> = TraceResolution::ALL.iter().map(|r| r.name()).collect();
+        format!("unknown trace resolution `{s}`; known: {}", known.join(", "))
+    })
 }
 
 /// SSR tracing options; unset ones keep the defaults.

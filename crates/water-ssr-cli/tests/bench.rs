@@ -94,7 +94,7 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
 }
 
 #[test]
-fn bad_sizes_and_methods_are_usage_errors() {
+fn bad_sizes_methods_trace_resolutions_and_plot_paths_are_usage_errors() {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));
     let out = cmd.args(["bench", "--resolutions", "640x360,12x"]).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -103,4 +103,18 @@ fn bad_sizes_and_methods_are_usage_errors() {
     let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--method", "ray"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("`ray`"));
+    // Refused before anything is rendered, naming the option and what it accepts.
+    let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--trace-res", "quarter"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--trace-res") && stderr.contains("`quarter`") && stderr.contains("half"), "{stderr}");
+    let png = std::env::temp_dir().join("water-ssr-bench-plot-refused.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--plot"]).arg(&png).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--plot") && stderr.contains(".svg") && !stderr.contains("adapter:"),
+        "refused before the GPU starts: {stderr}"
+    );
+    assert!(!png.exists(), "nothing written");
 }

@@ -119,13 +119,13 @@ mod tests {
         let surface = WaterSurface::new(&fixed, &camera, (320, 180), 1.0).unwrap();
         let full = (fixed.grid_resolution * fixed.grid_resolution * 2) as usize;
         assert!(surface.triangle_count() > 0 && surface.triangle_count() < full, "culling kept {}", surface.triangle_count());
+        // The projected grid, margins and all, culled to what the camera sees: measured 2183 of
+        // its triangles: the screen holds 54 x 31 six-pixel cells (3348 triangles), the water
+        // below the horizon about two-thirds of it.
         let projected = WaterSurface::new(&WaterSettings::default(), &camera, (320, 180), 1.0).unwrap();
-        let cells = (320 / 6 + 1) * (180 / 6 + 1) * 2;
-        assert!(
-            projected.triangle_count() > cells / 2 && projected.triangle_count() < 3 * cells,
-            "projected: {}",
-            projected.triangle_count()
-        );
+        let kept = projected.triangle_count();
+        let drawn = MeshView::new(&WaterSettings::default(), &camera, (320, 180)).shape().index_count() / 3;
+        assert!(kept < drawn && (1850..=2500).contains(&kept), "projected: {kept} of {drawn} triangles kept");
         let terms = waves::wave_terms(&fixed.waves);
         let dir = (camera.target - camera.eye).normalize();
         let down = (dir - Vec3::Y * 0.3).normalize();

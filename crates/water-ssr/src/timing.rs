@@ -118,11 +118,11 @@ impl PassTimings {
             results.iter().map(|r| Some((label(r)?, r.time.clone()?))).collect::<Option<_>>()?;
         // In recording order, whatever order the queries were closed in.
         times.sort_by_key(|(pass, _)| *pass as usize);
-        let first = times.iter().map(|t| t.1.start).fold(f64::INFINITY, f64::min);
-        let last = times.iter().map(|t| t.1.end).fold(f64::NEG_INFINITY, f64::max);
         if times.is_empty() {
             return None;
         }
+        let first = times.iter().map(|t| t.1.start).fold(f64::INFINITY, f64::min);
+        let last = times.iter().map(|t| t.1.end).fold(f64::NEG_INFINITY, f64::max);
         let ms = |s: f64| s * 1e3;
         Some(Self {
             passes: times.iter().map(|(pass, t)| (pass.name(), ms(t.end - t.start))).collect(),

@@ -86,7 +86,8 @@ fn every_method_matches_the_planar_mirror_on_flat_water() {
 /// edge more finely; measured 0, 0 and 1 pixels elsewhere, at most 5 allowed). Near the hull's
 /// outline (water pixels with something other than water within two pixels), where a careless
 /// upsample would pull a hit or a miss across the edge, the half-resolution hits may not fall
-/// further behind the mirror than 0.05 of IoU. FLIP over the hit pixels rises by 0.030, 0.029
+/// behind full resolution's against the mirror by more than [`IOU_MARGIN`] (measured: equal or
+/// better at all three cameras). FLIP over the hit pixels rises by 0.030, 0.029
 /// and 0.060 at these 320x180 images, whose mast and rails are one or two pixels wide: each
 /// camera is held to that plus [`FLIP_MARGIN`]. The bound (+0.02 at 640x360 on the
 /// calm, gentle and close-up cases) is `compare`'s to judge (`docs/quality.md`).
@@ -120,7 +121,7 @@ fn half_resolution_costs_little_against_the_mirror() {
         assert!(half <= bound, "camera {k}: half-resolution FLIP {half:.3} vs {full:.3} at full (at most {bound:.3})");
         assert!(stray <= 5, "camera {k}: {stray} pixels change hit or miss at half resolution away from the mask's outline");
         assert!(edge > 100, "camera {k}: only {edge} pixels near the outline");
-        assert!(edge_half >= edge_full - 0.05, "camera {k}: near the outline IoU {edge_half:.3} at half vs {edge_full:.3} at full");
+        assert!(edge_half >= edge_full - IOU_MARGIN, "camera {k}: near the outline IoU {edge_half:.3} at half vs {edge_full:.3} at full");
     }
     common::assert_clean(&ctx);
 }

@@ -157,8 +157,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     for path in [&a.json, &a.trace, &a.plot].into_iter().flatten() {
         check_writable(path, a.force)?;
     }
-    if let Some(path) = a.plot.as_deref().filter(|p| p.extension().and_then(|e| e.to_str()) != Some("svg")) {
-        return Err(UsageError(output::PlotError::NotSvg(path.display().to_string()).to_string()).into());
+    if let Some(path) = &a.plot {
+        output::check_plot_path(path).map_err(|e| UsageError(e.to_string()))?;
     }
     let ResolvedScene { scene, camera, ssr } = a.scene.resolve(&a.camera, &no_ssr_flags()?)?;
     // A scene file's [ssr] table is honoured; the default run is the default method with the
@@ -364,9 +364,7 @@ fn parse_sizes(a: &BenchArgs) -> Result<Vec<(u32, u32)>, UsageError> {
 fn parse_trace_res(spec: &str) -> Result<Vec<TraceResolution>, UsageError> {
     match spec.trim() {
         "all" => Ok(TraceResolution::ALL.to_vec()),
-        name => TraceResolution::from_name(name)
-            .map(|r| vec![r])
-            .ok_or_else(|| UsageError(format!("--trace-res: unknown `{name}`; known: full, half, all"))),
+        name => crate::args::parse_resolution(name).map(|r| vec![r]).map_err(|e| UsageError(format!("--trace-res: {e}, all"))),
     }
 }
 

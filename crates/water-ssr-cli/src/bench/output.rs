@@ -50,13 +50,18 @@ pub enum PlotError {
     },
 }
 
+/// Refuses a `--plot` path that does not end in `.svg`, before anything is rendered.
+pub fn check_plot_path(path: &Path) -> Result<(), PlotError> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("svg") => Ok(()),
+        _ => Err(PlotError::NotSvg(path.display().to_string())),
+    }
+}
+
 /// Draws median frame time against resolution (megapixels), one line per method and trace
-/// resolution, to the SVG file `path`.
+/// resolution, to the SVG file `path` ([`check_plot_path`]).
 pub fn plot(path: &Path, runs: &[Run], adapter: &str) -> Result<(), PlotError> {
     let shown = path.display().to_string();
-    if path.extension().and_then(|e| e.to_str()) != Some("svg") {
-        return Err(PlotError::NotSvg(shown));
-    }
     let fail = |e: &dyn std::fmt::Display| PlotError::Draw { path: shown.clone(), message: e.to_string() };
     let mpix = |r: &Run| f64::from(r.width) * f64::from(r.height) / 1e6;
     let x_max = runs.iter().map(mpix).fold(0.0, f64::max) * 1.1;

@@ -42,15 +42,15 @@ fn confidence(hit: Hit, dir_view: vec3<f32>, ray_world: vec3<f32>) -> f32 {
     return c;
 }
 
-// Water at `texel` that the scene does not cover (hidden water is covered later: nothing to
-// trace there).
-fn visible_water(texel: vec2<i32>) -> bool {
+// The water's world position at `texel` (w = 1) where the scene does not cover it, else
+// zero (hidden water is covered later: nothing to trace there).
+fn visible_water(texel: vec2<i32>) -> vec4<f32> {
     let surface = textureLoad(surface_position, texel, 0);
     if surface.w < 0.5 {
-        return false;
+        return vec4<f32>(0.0);
     }
     let clip = camera.view_proj * vec4<f32>(surface.xyz, 1.0);
-    return clip.z / clip.w <= textureLoad(scene_depth, texel, 0);
+    return select(vec4<f32>(0.0), surface, clip.z / clip.w <= textureLoad(scene_depth, texel, 0));
 }
 
 @compute @workgroup_size(8, 8)
@@ -63,19 +63,20 @@ fn trace_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let out_texel = vec2<i32>(id.xy);
     // The pixel this invocation traces: at half resolution, the block's first water pixel.
     var texel = out_texel * i32(scale);
-    var water = false;
-    for (var k = 0u; k < scale * scale && !water; k++) {
+    var surface = vec4<f32>(0.0);
+    for (var k = 0u; k < scale * scale && surface.w < 0.5; k++) {
         let candidate = out_texel * i32(scale) + vec2<i32>(i32(k % scale), i32(k / scale));
-        if all(vec2<u32>(candidate) < size) && visible_water(candidate) {
+        if all(vec2<u32>(candidate) < size) {
+            surface = visible_water(candidate);
             texel = candidate;
-            water = true;
         }
     }
+    let water = surface.w > 0.5;
     var result = vec4<f32>(0.0);
     var fetches = 0u;
     var guide = vec4<f32>(0.0);
     if water {
-        let world = textureLoad(surface_position, texel, 0).xyz;
+        let world = surface.xyz;
         let n = textureLoad(surface_normal, texel, 0).xyz;
         let origin = (camera.view * vec4<f32>(world, 1.0)).xyz;
         guide = vec4<f32>(n, -origin.z);

@@ -31,8 +31,7 @@ pub const MAX_MARGIN: f32 = 0.5;
 pub const MIN_PROJECTED_EYE_HEIGHT: f32 = 0.05;
 
 /// One water vertex, as `water_mesh.wgsl` builds it on the GPU (`struct MeshVertex`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshVertex {
     /// Undisplaced position on the plane y = 0 (world x, z).
     pub rest: [f32; 2],
@@ -170,7 +169,7 @@ impl MeshView {
             Self::Fixed { resolution, extent } => {
                 let grid = super::water_grid(resolution, extent);
                 let vertices = grid.positions.iter().map(|r| MeshVertex { rest: r.to_array(), cell: 0.0 }).collect();
-                WaterMesh { vertices, shape: GridShape { columns: resolution, rows: resolution } }
+                WaterMesh { vertices, shape: self.shape() }
             }
             Self::Projected(p) => p.mesh(),
         }
@@ -209,7 +208,7 @@ impl MeshView {
     pub fn shape(&self) -> GridShape {
         match *self {
             Self::Fixed { resolution, .. } => GridShape { columns: resolution, rows: resolution },
-            Self::Projected(p) => GridShape { columns: p.columns, rows: p.rows },
+            Self::Projected(p) => p.shape(),
         }
     }
 
@@ -341,8 +340,12 @@ impl Projector {
         self.cell_at_ndc(ndc)
     }
 
+    fn shape(&self) -> GridShape {
+        GridShape { columns: self.columns, rows: self.rows }
+    }
+
     fn mesh(&self) -> WaterMesh {
-        let shape = GridShape { columns: self.columns, rows: self.rows };
+        let shape = self.shape();
         if self.rows == 0 {
             return WaterMesh { vertices: Vec::new(), shape };
         }
@@ -414,7 +417,10 @@ mod tests {
         let p = projected(&Camera::default(), (320, 180));
         let near = p.cell_at(Vec2::new(5.0, 4.0));
         let far = p.cell_at(Vec2::new(-60.0, -50.0));
-        assert!(near > 0.0 && far > 5.0 * near, "near {near} m, far {far} m");
+        // Measured 0.53 m and 457 m: a cell's depth side grows with the square of the distance
+        // (about 190x from here to there), and the forward difference toward the horizon adds
+        // more.
+        assert!(near > 0.0 && far > 100.0 * near, "near {near} m, far {far} m");
         let mesh = p.mesh();
         let v = mesh.vertices[mesh.vertices.len() / 3];
         let looked_up = p.cell_at(Vec2::from(v.rest));

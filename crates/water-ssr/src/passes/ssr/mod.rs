@@ -55,7 +55,6 @@ pub struct SsrTargets {
     half_group: wgpu::BindGroup,
     /// The upsample from [`HalfTargets`] into [`Self::hit`] and [`Self::fetches`].
     upsample_group: wgpu::BindGroup,
-    upsample_uniform_group: wgpu::BindGroup,
 }
 
 /// What the half-resolution trace writes, one texel per 2x2 pixels (sizes rounded up).
@@ -111,7 +110,6 @@ pub struct SsrPass {
     uniform_layout: wgpu::BindGroupLayout,
     input_layout: wgpu::BindGroupLayout,
     pipelines: TracePipelines,
-    upsample_uniform_layout: wgpu::BindGroupLayout,
     upsample_layout: wgpu::BindGroupLayout,
     upsample: wgpu::ComputePipeline,
     pyramid: DepthPyramidPass,
@@ -157,10 +155,6 @@ impl SsrPass {
         };
         let pipelines =
             TracePipelines { linear: pipeline(TraceMethod::Linear), dda: pipeline(TraceMethod::Dda), hiz: pipeline(TraceMethod::HiZ) };
-        let upsample_uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("SsrPass::upsample_uniform_layout"),
-            entries: &[uniform_entry(0, compute)],
-        });
         let upsample_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::upsample_layout"),
             entries: &[
@@ -180,7 +174,8 @@ impl SsrPass {
         let upsample = compute_pipeline(
             device,
             "SsrPass::upsample_pipeline",
-            &[&upsample_uniform_layout, &upsample_layout],
+            // Group 0 is the trace's: the upsample reads only its camera.
+            &[&uniform_layout, &upsample_layout],
             &upsample_module,
             "upsample_main",
         );
@@ -190,7 +185,6 @@ impl SsrPass {
             uniform_layout,
             input_layout,
             pipelines,
-            upsample_uniform_layout,
             upsample_layout,
             upsample,
             pyramid: DepthPyramidPass::new(device),
@@ -244,12 +238,7 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 6, resource: view(&fetches.view) },
             ],
         });
-        let upsample_uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("SsrTargets::upsample_uniform_group"),
-            layout: &self.upsample_uniform_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() }],
-        });
-        SsrTargets { hit, fetches, pyramid, half, size, uniform_group, full_group, half_group, upsample_group, upsample_uniform_group }
+        SsrTargets { hit, fetches, pyramid, half, size, uniform_group, full_group, half_group, upsample_group }
     }
 
     /// The trace's inputs and one set of outputs.
@@ -315,7 +304,7 @@ impl SsrPass {
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("SsrPass::upsample"), timestamp_writes: timestamps.upsample });
         pass.set_pipeline(&self.upsample);
-        pass.set_bind_group(0, &targets.upsample_uniform_group, &[]);
+        pass.set_bind_group(0, &targets.uniform_group, &[]);
         pass.set_bind_group(1, &targets.upsample_group, &[]);
         pass.dispatch_workgroups(targets.size.0.div_ceil(WORKGROUP), targets.size.1.div_ceil(WORKGROUP), 1);
     }
