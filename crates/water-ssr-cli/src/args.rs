@@ -82,6 +82,10 @@ pub struct SsrArgs {
     /// Turn every hit-validation step off (the seed's behaviour).
     #[arg(long)]
     pub no_validation: bool,
+    /// Fade hits within this fraction of the screen size from its edge, 0..0.5; 0 = off
+    /// [default: 0].
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "no_validation")]
+    pub edge_fade: Option<f32>,
     /// Linear march steps, 1..4096 [default: 160].
     #[arg(long, allow_negative_numbers = true)]
     pub max_steps: Option<u32>,
@@ -116,7 +120,11 @@ impl SsrArgs {
             jitter: self.jitter.unwrap_or(d.jitter),
             max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
             hiz_start_steps: d.hiz_start_steps,
-            validation: if self.no_validation { HitValidation::off() } else { d.validation },
+            validation: if self.no_validation {
+                HitValidation::off()
+            } else {
+                HitValidation { edge_fade: self.edge_fade.unwrap_or(d.validation.edge_fade), ..d.validation }
+            },
             enabled: d.enabled && !self.no_ssr,
             max_steps: self.max_steps.unwrap_or(d.max_steps),
             step_size: self.step_size.unwrap_or(d.step_size),

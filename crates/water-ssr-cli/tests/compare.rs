@@ -72,7 +72,17 @@ fn compare_on_calm_and_top_down() {
     let rows: Vec<Value> = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     assert_eq!(rows.len(), 10, "one object per case and method");
     for row in &rows {
-        for key in ["iou", "false_hit_rate", "missed_hit_rate", "avoidable_miss_rate", "unavoidable_miss_rate", "flip_mean", "flip_hits"] {
+        let fractions = [
+            "iou",
+            "false_hit_rate",
+            "missed_hit_rate",
+            "avoidable_miss_rate",
+            "unavoidable_miss_rate",
+            "unsampled_miss_rate",
+            "flip_mean",
+            "flip_hits",
+        ];
+        for key in fractions {
             let v = number(row, key);
             assert!((0.0..=1.0).contains(&v), "{key} is a fraction: {row}");
         }
@@ -82,6 +92,7 @@ fn compare_on_calm_and_top_down() {
         }
         let explained = number(row, "avoidable_miss_rate") + number(row, "unavoidable_miss_rate");
         assert!(explained + 1e-9 >= number(row, "missed_hit_rate"), "every miss is explained: {row}");
+        assert!(number(row, "unsampled_miss_rate") <= number(row, "unavoidable_miss_rate"), "unsampled is part of unavoidable: {row}");
         assert!(number(row, "truth_hits") > 100.0, "the boat must be reflected in the case: {row}");
         assert!(number(row, "water_iou") >= 0.99, "the reference and the GPU must agree on the water: {row}");
         let name = format!("{}-{}.png", row["case"].as_str().unwrap(), row["method"].as_str().unwrap());

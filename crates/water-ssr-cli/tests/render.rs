@@ -101,8 +101,10 @@ fn bad_input_gives_one_clear_error_and_exit_code_2() {
     let zero = bin().args(["render", "--width", "0", "--height", "96", "--out"]).arg(&out).output().unwrap();
     assert_no_gpu_complaints("zero width", &zero);
     assert_usage_error(&zero, "0x96");
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["--bogus"], "--bogus"),
+        (&["--edge-fade", "0.7"], "ssr.validation.edge_fade"),
+        (&["--edge-fade", "0.1", "--no-validation"], "--no-validation"),
         (&["--step-size", "-1"], "ssr.step_size"),
         (&["--step-size", "abc"], "abc"),
         (&["--max-steps", "0"], "ssr.max_steps"),

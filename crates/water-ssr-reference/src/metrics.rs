@@ -12,9 +12,10 @@
 //!   `distance_tolerance + distance_tolerance_rel * true distance`.
 //! - **Missed-hit rate**: the fraction of the true hits the GPU shows as sky.
 //! - **Misses explained**: every true hit the GPU shows as sky or at the wrong distance is
-//!   *unavoidable* when the true hit point is off screen or hidden behind nearer geometry
-//!   (no screen-space tracer can find it), else *avoidable*; both as fractions of the true
-//!   hits.
+//!   *unavoidable* when the true hit point is off screen, hidden behind nearer geometry, or
+//!   between the pixel centres of a silhouette (the depth buffer holds no sample of it: no
+//!   screen-space tracer can find it), else *avoidable*; both as fractions of the true hits,
+//!   with the silhouette share also given alone (`unsampled_miss_rate`).
 //! - **Reflection layer**: the reflected colour the water adds before `reflectivity`:
 //!   reference = boat colour on a hit, else sky along the reflected ray; GPU =
 //!   `ssr.rgb + (1 - ssr.a) * sky`, with the same sky (the reference's), so that the layer's
@@ -114,9 +115,12 @@ pub struct Metrics {
     /// True hits the GPU misses or places wrongly although the camera sees the hit point /
     /// true hits: the tracer's own failures.
     pub avoidable_miss_rate: f64,
-    /// True hits the GPU misses or places wrongly whose hit point is off screen or hidden /
-    /// true hits: beyond any screen-space method.
+    /// True hits the GPU misses or places wrongly whose hit point is off screen, hidden or
+    /// unsampled / true hits: beyond any screen-space method.
     pub unavoidable_miss_rate: f64,
+    /// The part of `unavoidable_miss_rate` whose hit point faces the camera on screen but lies
+    /// between pixel centres at a silhouette, so the depth buffer holds no sample of it.
+    pub unsampled_miss_rate: f64,
     /// Mean FLIP of the reflection layer.
     pub flip_mean: f64,
     /// Mean FLIP of the reflection layer over the pixels where either image shows a hit (the
@@ -170,7 +174,7 @@ pub fn compare(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsC
     let both = count(&|c| matches!(c, HitClass::Hit | HitClass::WrongDistance));
     let wrong = count(&|c| matches!(c, HitClass::FalseHit | HitClass::WrongDistance));
     let missed = count(&|c| c == HitClass::Missed);
-    let (avoidable, unavoidable) = explain_misses(reference, &classes);
+    let misses = explain_misses(reference, &classes);
 
     let (ref_layer, gpu_layer) = reflection_layers(reference, gpu, &domain);
     let ref_final = masked_rgb(&reference.srgb_rgba8(), &domain);
@@ -188,8 +192,9 @@ pub fn compare(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsC
         iou: ratio(both, truth_hits + gpu_hits - both, 1.0),
         false_hit_rate: ratio(wrong, gpu_hits, 0.0),
         missed_hit_rate: ratio(missed, truth_hits, 0.0),
-        avoidable_miss_rate: ratio(avoidable, truth_hits, 0.0),
-        unavoidable_miss_rate: ratio(unavoidable, truth_hits, 0.0),
+        avoidable_miss_rate: ratio(misses.avoidable, truth_hits, 0.0),
+        unavoidable_miss_rate: ratio(misses.unavoidable, truth_hits, 0.0),
+        unsampled_miss_rate: ratio(misses.unsampled, truth_hits, 0.0),
         flip_mean: mean(&flip_reflection, judged),
         flip_hits: mean(&hit_values(&flip_reflection, &classes), truth_hits + gpu_hits - both),
         psnr: psnr(&ref_layer, &gpu_layer, judged),
@@ -199,19 +204,31 @@ pub fn compare(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsC
     Ok(Comparison { width: w, height: h, metrics, classes, flip_reflection, flip_final })
 }
 
-/// `(avoidable, unavoidable)`: the missed and wrong-distance pixels whose true hit point the
-/// camera sees, and those it does not.
-fn explain_misses(reference: &ReferenceImage, classes: &[HitClass]) -> (usize, usize) {
-    let (mut avoidable, mut unavoidable) = (0, 0);
+/// Missed and wrong-distance pixels by whether the depth buffer holds their true hit point.
+#[derive(Debug, Default)]
+struct MissCounts {
+    /// The depth buffer holds the hit point: the tracer's failure.
+    avoidable: usize,
+    /// Off screen, hidden or unsampled.
+    unavoidable: usize,
+    /// The unsampled part of `unavoidable`.
+    unsampled: usize,
+}
+
+fn explain_misses(reference: &ReferenceImage, classes: &[HitClass]) -> MissCounts {
+    let mut counts = MissCounts::default();
     for (px, class) in reference.pixels.iter().zip(classes) {
         if matches!(class, HitClass::Missed | HitClass::WrongDistance) {
             match px.hit_visibility {
-                Some(HitVisibility::OnScreen) | None => avoidable += 1,
-                Some(HitVisibility::OffScreen | HitVisibility::Hidden) => unavoidable += 1,
+                Some(HitVisibility::OnScreen) | None => counts.avoidable += 1,
+                Some(v) => {
+                    counts.unavoidable += 1;
+                    counts.unsampled += usize::from(v == HitVisibility::Unsampled);
+                }
             }
         }
     }
-    (avoidable, unavoidable)
+    counts
 }
 
 fn classify(reference: &ReferenceImage, gpu: &GpuFrame<'_>, config: &MetricsConfig, domain: &[bool], i: usize) -> HitClass {
@@ -354,26 +371,29 @@ mod tests {
         let boat = Vec3::new(0.8, 0.1, 0.1);
         let with = |v| Pixel { hit_visibility: Some(v), ..water(Some(2.0), boat) };
         let reference = ReferenceImage {
-            width: 4,
+            width: 5,
             height: 1,
             pixels: vec![
                 with(HitVisibility::OnScreen),
                 with(HitVisibility::OffScreen),
                 with(HitVisibility::Hidden),
+                with(HitVisibility::Unsampled),
                 with(HitVisibility::Hidden),
             ],
             water_triangles: 0,
         };
-        // The GPU misses the first three and finds the last.
-        let reflection = image(4, 1, &[[0.0; 4], [0.0; 4], [0.0; 4], [0.8, 0.1, 0.1, 1.0]]);
-        let aux = image(4, 1, &[[1.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 1.0], [1.0, 2.0, 0.0, 1.0]]);
-        let color = Image { width: 4, height: 1, data: reference.srgb_rgba8() };
+        // The GPU misses the first four and finds the last.
+        let missed = [1.0, 0.0, 0.0, 1.0];
+        let reflection = image(5, 1, &[[0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4], [0.8, 0.1, 0.1, 1.0]]);
+        let aux = image(5, 1, &[missed, missed, missed, missed, [1.0, 2.0, 0.0, 1.0]]);
+        let color = Image { width: 5, height: 1, data: reference.srgb_rgba8() };
         let m = compare(&reference, &GpuFrame { color: &color, reflection: &reflection, aux: &aux }, &MetricsConfig::default())
             .unwrap()
             .metrics;
-        assert_eq!(m.truth_hits, 4);
-        assert!((m.avoidable_miss_rate - 0.25).abs() < 1e-12, "{m:?}");
-        assert!((m.unavoidable_miss_rate - 0.5).abs() < 1e-12, "{m:?}");
+        assert_eq!(m.truth_hits, 5);
+        assert!((m.avoidable_miss_rate - 0.2).abs() < 1e-12, "{m:?}");
+        assert!((m.unavoidable_miss_rate - 0.6).abs() < 1e-12, "{m:?}");
+        assert!((m.unsampled_miss_rate - 0.2).abs() < 1e-12, "{m:?}");
         assert!((m.missed_hit_rate - (m.avoidable_miss_rate + m.unavoidable_miss_rate)).abs() < 1e-12);
     }
 

@@ -4,6 +4,7 @@
 use glam::{Mat4, Vec2, Vec3};
 use rayon::prelude::*;
 use water_ssr::scene::shade_boat;
+use water_ssr::settings::BACKFACE_TOLERANCE;
 use water_ssr::waves::{self, WaveTerm};
 use water_ssr::{sky, Camera, Scene, SettingsError};
 
@@ -53,6 +54,10 @@ pub enum HitVisibility {
     /// In the image but behind nearer geometry, or seen from the other side of the surface:
     /// the depth buffer and the colour target hold something else there.
     Hidden,
+    /// In the image and facing the camera, but between pixel centres: the centre of its pixel
+    /// sees past it (the sky, the water, or boat surface well behind it), so the boat-only
+    /// depth buffer holds no sample of it. A silhouette edge narrower than the pixel grid.
+    Unsampled,
 }
 
 /// Everything the reference knows about one pixel.
@@ -185,11 +190,12 @@ impl<'a> Tracer<'a> {
 
     /// Whether the camera sees the side of the boat surface at `point` (normal `normal`)
     /// that the reflected ray `ray` meets, as the depth buffer holds it: `point` projects into
-    /// the image, in front of the eye; the boat surface that pixel's centre sees lies no
-    /// nearer than `point` (else the depth buffer holds something in front of it: nearer
-    /// geometry, or a surface too steep to own a pixel); and it is seen from the side the ray
-    /// meets (the hull is one sheet drawn from both sides: seen from its other side, the image
-    /// holds the wrong face).
+    /// the image, in front of the eye; the boat surface that pixel's centre sees lies at
+    /// `point`'s depth (nearer: the depth buffer holds something in front of it, nearer
+    /// geometry or a surface too steep to own a pixel; farther, or no boat at all: the pixel
+    /// centre passes beside a silhouette that the raster does not sample); and it is seen from
+    /// the side the ray meets (the hull is one sheet drawn from both sides: seen from its
+    /// other side, the image holds the wrong face).
     fn visibility(&self, point: Vec3, normal: Vec3, ray: Vec3) -> HitVisibility {
         let clip = self.view_proj * point.extend(1.0);
         let ndc = clip.truncate() / clip.w;
@@ -208,9 +214,18 @@ impl<'a> Tracer<'a> {
         // Nearer than the hit point by more than a depth buffer's precision at that distance.
         let slack = 0.02 + 0.01 * target;
         let seen = self.boat.as_ref().and_then(|b| b.cast(self.camera.eye, dir, f32::MAX));
-        match seen {
-            Some(s) if depth(s.position) < target - slack => HitVisibility::Hidden,
-            _ => HitVisibility::OnScreen,
+        let Some(seen) = seen else { return HitVisibility::Unsampled };
+        let gap = depth(seen.position) - target;
+        // The normal target holds the pixel's surface turned toward the eye; a tracer that
+        // refuses back faces (`trace.wgsl`) refuses a ray that meets it from behind, as at a
+        // sharp edge whose other face owns the pixel.
+        let towards_eye = if seen.normal.dot(self.camera.eye - seen.position) < 0.0 { -seen.normal } else { seen.normal };
+        if gap < -slack {
+            HitVisibility::Hidden
+        } else if gap > slack || towards_eye.normalize().dot(ray) > BACKFACE_TOLERANCE {
+            HitVisibility::Unsampled
+        } else {
+            HitVisibility::OnScreen
         }
     }
 
@@ -291,4 +306,50 @@ impl<'a> Tracer<'a> {
 /// WGSL's `reflect(i, n)`: `i - 2 dot(n, i) n`.
 fn reflect(i: Vec3, n: Vec3) -> Vec3 {
     i - 2.0 * n.dot(i) * n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A boat point in pixel (`x`, `y`) seen along the camera's ray through `offset` (in
+    /// pixels from the pixel's corner), with its normal and that ray.
+    fn boat_point(tracer: &Tracer<'_>, x: u32, y: u32, offset: Vec2) -> Option<(Vec3, Vec3, Vec3)> {
+        let (w, h) = (tracer.size.0 as f32, tracer.size.1 as f32);
+        let ndc = Vec2::new(2.0 * (x as f32 + offset.x) / w - 1.0, 1.0 - 2.0 * (y as f32 + offset.y) / h);
+        let view = Vec3::new(ndc.x * tracer.tan_half * tracer.aspect, ndc.y * tracer.tan_half, -1.0);
+        let dir = tracer.inv_view.transform_vector3(view).normalize();
+        let hit = tracer.boat.as_ref()?.cast(tracer.camera.eye, dir, f32::MAX)?;
+        Some((hit.position, hit.normal, dir))
+    }
+
+    /// The camera's own view of the boat: the surface a pixel centre sees is on screen; a
+    /// surface point beside a silhouette, inside a pixel whose centre sees past the boat, is
+    /// unsampled (the depth buffer holds no sample of it); a point seen from its back is
+    /// hidden.
+    #[test]
+    fn silhouette_points_between_pixel_centres_are_unsampled() {
+        let (scene, camera) = (Scene::default(), Camera::default());
+        let tracer = Tracer::new(&scene, &camera, 0.0, (160, 90)).unwrap();
+        let centre = Vec2::splat(0.5);
+        let (mut on_screen, mut unsampled) = (0, 0);
+        for y in 0..90 {
+            for x in 0..159 {
+                let (Some(inside), None) = (boat_point(&tracer, x, y, centre), boat_point(&tracer, x + 1, y, centre)) else {
+                    continue;
+                };
+                // The camera's own ray meets the side it sees; its reverse meets the other side.
+                let (p, n, ray) = inside;
+                assert_eq!(tracer.visibility(p, n, ray), HitVisibility::OnScreen, "pixel ({x}, {y}) centre");
+                assert_eq!(tracer.visibility(p, n, -ray), HitVisibility::Hidden, "pixel ({x}, {y}) seen from behind");
+                on_screen += 1;
+                // The right neighbour's centre misses the boat; its left edge may still touch it.
+                if let Some((q, m, ray)) = boat_point(&tracer, x + 1, y, Vec2::new(0.02, 0.5)) {
+                    assert_eq!(tracer.visibility(q, m, ray), HitVisibility::Unsampled, "pixel ({}, {y}) edge", x + 1);
+                    unsampled += 1;
+                }
+            }
+        }
+        assert!(on_screen > 20 && unsampled > 5, "{on_screen} silhouette pixels, {unsampled} with boat at their edge");
+    }
 }

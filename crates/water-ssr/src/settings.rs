@@ -137,6 +137,12 @@ impl std::fmt::Display for TraceMethod {
     }
 }
 
+/// How far past grazing a hit surface may be met from behind before the back-face test
+/// refuses it: the cosine between its camera-facing normal and the ray. The normal target
+/// holds interpolated vertex normals, which lean across hard edges such as a chine, so a small
+/// positive cosine is still a front face. Shared with WGSL (`trace.wgsl`) and the reference.
+pub const BACKFACE_TOLERANCE: f32 = 0.3;
+
 /// Tests that refuse or weaken doubtful hits, for every method (`docs/method.md`, "Hit
 /// validation"). Each can be switched off to show the seed's behaviour; [`Self::off`] turns
 /// them all off. Their cost is a few arithmetic operations and at most one extra texture read
@@ -155,7 +161,10 @@ pub struct HitValidation {
     /// Weigh each hit by how close the ray passed to the surface:
     /// `(1 - smoothstep(0, thickness, gap))^2`, `gap` the depth difference in metres.
     pub confidence: bool,
-    /// Fade hits within this fraction of the screen size from its edge, in [0, 0.5]; 0 = off.
+    /// Fade hits within this fraction of the screen size from its edge, in [0, 0.5]; 0 = off,
+    /// the default: against the reference the fade only removes right answers (a boat cut by
+    /// the screen edge reflects up to that edge), so it is for taste, softening the seam where
+    /// the hit point leaves the screen (`docs/method.md`, "Hit validation").
     pub edge_fade: f32,
     /// Fade hits farther than this along the ray, in metres, in [0, 100000]: from full at
     /// 0.8x this distance to none at 1x; 0 = off.
@@ -168,7 +177,7 @@ pub struct HitValidation {
 
 impl Default for HitValidation {
     fn default() -> Self {
-        Self { offscreen: true, background: true, backfaces: true, confidence: true, edge_fade: 0.03, distance_fade: 0.0, camera_fade: 1.0 }
+        Self { offscreen: true, background: true, backfaces: true, confidence: true, edge_fade: 0.0, distance_fade: 0.0, camera_fade: 1.0 }
     }
 }
 

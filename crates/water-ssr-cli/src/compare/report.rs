@@ -164,6 +164,10 @@ fn method_section(info: &ReportInfo<'_>) -> String {
          - **false-hit rate**: the fraction of the GPU's hits that are wrong: the truth sees the sky there, or the GPU's hit \
          distance is off by more than {} m + {}% of the true distance.\n\
          - **missed-hit rate**: the fraction of the true hits where the GPU shows the sky.\n\
+         - **avoidable / unavoidable misses**: the true hits the GPU misses or places at the wrong distance, as fractions \
+         of the true hits, split by whether the depth buffer holds the true hit point. Unavoidable: it is off screen, \
+         behind nearer geometry, seen from its other side, or between the pixel centres of a silhouette (the centre of \
+         its pixel sees past the boat); the JSON's `unsampled_miss_rate` is that last share alone.\n\
          - **FLIP / PSNR (reflection)**: the reflected colour before the reflectivity weight (boat where hit, else the sky \
          along the reflected ray; both images use the same sky, so only the SSR differs), sRGB, mean FLIP (nv-flip, {:.1} \
          pixels per degree) and PSNR (capped at 100 dB) over all judged pixels; **FLIP (hit px)** is the mean FLIP over \
@@ -194,8 +198,10 @@ fn heat_map_section(rows: &[Row], info: &ReportInfo<'_>) -> String {
     let mut s = format!(
         "## Heat maps\n\n\
          Each picture: top left the reference, top right the GPU frame; bottom left the reflection layer's FLIP error \
-         (magma: black 0, yellow 1); bottom right the hit classes: {}. Pixels not judged (not water in both) are the \
-         reference, darkened.\n\n",
+         (magma: black 0, yellow 1); bottom right the hit classes: {}. Missed and wrong-distance pixels are drawn at \
+         half brightness where they are unavoidable (the true hit point is off screen, hidden, or between the pixel \
+         centres of a silhouette: the depth buffer holds no sample of it). Pixels not judged (not water in both) are \
+         the reference, darkened.\n\n",
         legend.join(", ")
     );
     for (name, description) in &info.cases {

@@ -8,9 +8,8 @@
 // toward-camera fades. Each test follows its flag, so the seed's behaviour is one setting
 // away. Needs common.wgsl, ssr/common.wgsl and one method file.
 
-// cos of the angle past grazing at which a surface counts as seen from behind: the stored
-// normals are interpolated vertex normals, which lean across hard edges such as the chine.
-const BACKFACE_TOLERANCE: f32 = 0.3;
+// BACKFACE_TOLERANCE (generated from the Rust value): the cosine past grazing at which a
+// surface counts as seen from behind.
 
 fn confidence(hit: Hit, dir_view: vec3<f32>, ray_world: vec3<f32>) -> f32 {
     let uv = hit.uv;
