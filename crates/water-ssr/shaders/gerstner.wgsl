@@ -1,6 +1,10 @@
 // gerstner.wgsl: a sum of Gerstner waves (Tessendorf 2001; GPU Gems 1, ch. 1, eq. 9) and
 // its exact normal, the cross product of the analytic partial derivatives. `waves.rs` is
 // the same formula on the CPU; keep the two identical.
+//
+// The functions read the including module's `water` uniform directly. Passed by value, the
+// 320-byte struct is copied into every invocation and its waves indexed from that private
+// copy, which on llvmpipe made the per-pixel normal cost 5x the rest of the surface pass.
 
 struct Wave {
     // x, y: unit direction in XZ; z: amplitude A; w: wave number k.
@@ -31,7 +35,7 @@ fn wave_fade(k: f32, cell: f32) -> f32 {
     return x * x * (3.0 - 2.0 * x);
 }
 
-fn gerstner_position(water: Water, xz: vec2<f32>, cell: f32) -> vec3<f32> {
+fn gerstner_position(xz: vec2<f32>, cell: f32) -> vec3<f32> {
     var p = vec3<f32>(xz.x, 0.0, xz.y);
     for (var i = 0u; i < water.wave_count; i++) {
         let w = water.waves[i];
@@ -45,7 +49,7 @@ fn gerstner_position(water: Water, xz: vec2<f32>, cell: f32) -> vec3<f32> {
     return p;
 }
 
-fn gerstner_normal(water: Water, xz: vec2<f32>) -> vec3<f32> {
+fn gerstner_normal(xz: vec2<f32>) -> vec3<f32> {
     var dx = vec3<f32>(1.0, 0.0, 0.0);
     var dz = vec3<f32>(0.0, 0.0, 1.0);
     for (var i = 0u; i < water.wave_count; i++) {

@@ -23,7 +23,7 @@ struct VertexOutput {
 fn vs_main(@builtin(vertex_index) index: u32) -> VertexOutput {
     let vertex = mesh_vertex(mesh, index);
     let rest = vertex.rest;
-    let world = gerstner_position(water, rest, vertex.cell);
+    let world = gerstner_position(rest, vertex.cell);
     var out: VertexOutput;
     out.clip = camera.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
@@ -45,5 +45,5 @@ fn fs_main(in: VertexOutput) -> SurfaceOutput {
     if in.clip.z > textureLoad(clip_depth, min(vec2<i32>(in.clip.xy), last), 0) {
         discard;
     }
-    return SurfaceOutput(vec4<f32>(in.world, 1.0), vec4<f32>(gerstner_normal(water, in.rest), 0.0));
+    return SurfaceOutput(vec4<f32>(in.world, 1.0), vec4<f32>(gerstner_normal(in.rest), 0.0));
 }

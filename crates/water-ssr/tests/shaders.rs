@@ -19,7 +19,9 @@ fn every_pass_module_validates() {
 #[test]
 fn shared_files_validate_on_their_own() {
     validate("common.wgsl", &(shaders::constants() + shaders::COMMON));
-    validate("gerstner.wgsl", &(shaders::constants() + shaders::GERSTNER));
+    // gerstner.wgsl reads the including module's `water` uniform.
+    let water = "@group(0) @binding(0) var<uniform> water: Water;\n";
+    validate("gerstner.wgsl", &(shaders::constants() + shaders::GERSTNER + water));
 }
 
 #[test]
