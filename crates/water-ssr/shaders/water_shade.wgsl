@@ -4,7 +4,8 @@
 // (I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient, and the reflection: the scene colour
 // at the trace's hit UV weighted by its confidence, the sky cube along the reflected ray for
 // the rest: confidence x SSR + (1 - confidence) x sky. The reflection is weighted by Schlick's
-// Fresnel term or by the constant reflectivity. Needs common.wgsl and gerstner.wgsl.
+// Fresnel term or by the constant reflectivity. Needs common.wgsl, fullscreen.wgsl and
+// gerstner.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> light: Light;
@@ -18,13 +19,6 @@
 @group(1) @binding(5) var scene_depth: texture_depth_2d;
 @group(1) @binding(6) var sky_cube: texture_cube<f32>;
 @group(1) @binding(7) var linear_sampler: sampler;
-
-@vertex
-fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
-    // A triangle covering the screen: (-1,-1), (3,-1), (-1,3).
-    let ndc = vec2<f32>(f32((index << 1u) & 2u) * 2.0 - 1.0, f32(index & 2u) * 2.0 - 1.0);
-    return vec4<f32>(ndc, 0.0, 1.0);
-}
 
 struct Shaded {
     color: vec3<f32>,

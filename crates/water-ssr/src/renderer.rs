@@ -256,8 +256,8 @@ impl Renderer {
             surface: surface.render_pass_timestamp_writes(),
             ssr: SsrTimestamps {
                 pyramid: pyramid.compute_pass_timestamp_writes(),
-                trace: trace.compute_pass_timestamp_writes(),
-                upsample: upsample.compute_pass_timestamp_writes(),
+                trace: trace.render_pass_timestamp_writes(),
+                upsample: upsample.render_pass_timestamp_writes(),
             },
             shade: shade.render_pass_timestamp_writes(),
         };

@@ -12,6 +12,8 @@ pub const COMMON: &str = include_str!("../shaders/common.wgsl");
 pub const GERSTNER: &str = include_str!("../shaders/gerstner.wgsl");
 /// The boat pass (and the water-clip cap).
 pub const BOAT: &str = include_str!("../shaders/boat.wgsl");
+/// The vertex stage of the full-screen passes.
+pub const FULLSCREEN: &str = include_str!("../shaders/fullscreen.wgsl");
 /// The skybox pass.
 pub const SKY: &str = include_str!("../shaders/sky.wgsl");
 /// The water mesh's vertices from the vertex index.
@@ -84,19 +86,19 @@ pub fn water_surface_module() -> String {
 
 /// Complete module source of the water shading pass.
 pub fn water_shade_module() -> String {
-    module(&[COMMON, GERSTNER, WATER_SHADE])
+    module(&[COMMON, FULLSCREEN, GERSTNER, WATER_SHADE])
 }
 
 /// Complete module source of the trace pass for `method`: every method's file, and the
 /// constant `TRACE_METHOD` that picks one (`ssr/dispatch.wgsl`).
 pub fn ssr_trace_module(method: TraceMethod) -> String {
     let pick = format!("const TRACE_METHOD: u32 = {}u;\n", method.code());
-    module(&[&pick, COMMON, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
+    module(&[&pick, COMMON, FULLSCREEN, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
 }
 
 /// Complete module source of the half-resolution upsample pass.
 pub fn ssr_upsample_module() -> String {
-    module(&[COMMON, SSR_UPSAMPLE])
+    module(&[COMMON, FULLSCREEN, SSR_UPSAMPLE])
 }
 
 /// Complete module source of the depth pyramid pass.

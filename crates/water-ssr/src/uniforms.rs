@@ -186,8 +186,8 @@ pub struct SsrUniform {
     pub distance_fade: f32,
     /// View-space z of the ray where the toward-camera fade starts (1 = off).
     pub camera_fade: f32,
-    /// 1: one ray per pixel; 2: one per 2x2 pixels ([`crate::TraceResolution`]).
-    pub trace_scale: u32,
+    /// Padding to 16 bytes; the trace resolution is the pipeline's entry point.
+    pub _pad: u32,
 }
 
 impl From<&SsrSettings> for SsrUniform {
@@ -216,7 +216,7 @@ impl From<&SsrSettings> for SsrUniform {
             edge_fade: v.edge_fade,
             distance_fade: v.distance_fade,
             camera_fade: v.camera_fade,
-            trace_scale: s.resolution.scale(),
+            _pad: 0,
         }
     }
 }

@@ -2,8 +2,8 @@
 //
 // The trace pass reads the water's surface (world position and analytic normal, written by
 // the water surface pass), the scene's depth and camera-facing normals, and the scene depth's
-// min pyramid, and writes one reflection texel per pixel: hit UV, confidence and hit
-// distance, plus the number of depth fetches made. Each method file defines
+// min pyramid, and writes one reflection texel per pixel (its render targets): hit UV,
+// confidence and hit distance, plus the number of depth fetches made. Each method file defines
 // `<method>_trace_ray(origin, dir, texel) -> Hit`; `ssr/dispatch.wgsl` picks one as
 // `trace_ray`, and `ssr/trace.wgsl` validates the hit and stores it.
 // Needs common.wgsl, ssr/pyramid_layout.wgsl and the generated constants (`SSR_*`).
@@ -24,8 +24,7 @@ struct Ssr {
     edge_fade: f32,
     distance_fade: f32,
     camera_fade: f32,
-    // 1: one ray per pixel; 2: one per 2x2 pixels, into the half-resolution targets.
-    trace_scale: u32,
+    _pad: u32,
 };
 
 @group(0) @binding(0) var<uniform> camera: Camera;
@@ -41,13 +40,6 @@ struct Ssr {
 @group(1) @binding(3) var surface_position: texture_2d<f32>;
 // World-space analytic normal of the water.
 @group(1) @binding(4) var surface_normal: texture_2d<f32>;
-// xy: hit UV; z: confidence (0 = miss); w: distance to the hit in metres.
-@group(1) @binding(5) var hit_out: texture_storage_2d<rgba32float, write>;
-// x: depth (or pyramid) fetches made for this pixel.
-@group(1) @binding(6) var fetch_out: texture_storage_2d<r32float, write>;
-// Half resolution only: the traced pixel's water normal (xyz) and view depth (w; 0 = none),
-// which ssr/upsample.wgsl compares each full-resolution pixel against.
-@group(1) @binding(7) var guide_out: texture_storage_2d<rgba16float, write>;
 
 // What a method found along one ray.
 struct Hit {

@@ -11,7 +11,8 @@
 // first moved from the pixel it traced to this one along the hits' screen gradient, estimated
 // from the four samples: a low camera's reflections move fast from pixel to pixel, and without
 // the move they came out a pixel off. Hit UVs and distances are averaged weighed by
-// confidence, so a miss lowers the confidence without pulling the UV. Needs common.wgsl.
+// confidence, so a miss lowers the confidence without pulling the UV. Needs common.wgsl and
+// fullscreen.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 
@@ -22,8 +23,6 @@
 @group(1) @binding(2) var half_hit: texture_2d<f32>;
 @group(1) @binding(3) var half_fetches: texture_2d<f32>;
 @group(1) @binding(4) var half_guide: texture_2d<f32>;
-@group(1) @binding(5) var hit_out: texture_storage_2d<rgba32float, write>;
-@group(1) @binding(6) var fetch_out: texture_storage_2d<r32float, write>;
 
 // Distance from this pixel's tangent plane, as a fraction of its view depth, at which a
 // sample's weight reaches zero; and the normal agreement exponent.
@@ -81,13 +80,15 @@ fn uv_gradient(h: array<vec4<f32>, 4>) -> array<vec2<f32>, 2> {
     return array<vec2<f32>, 2>(dx.xy / max(2.0 * dx.z, 1.0), dy.xy / max(2.0 * dy.z, 1.0));
 }
 
-@compute @workgroup_size(8, 8)
-fn upsample_main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<u32>(camera.viewport.xy);
-    if any(id.xy >= size) {
-        return;
-    }
-    let texel = vec2<i32>(id.xy);
+struct UpsampleOutput {
+    @location(0) hit: vec4<f32>,
+    @location(1) fetches: vec4<f32>,
+};
+
+// A full-screen fragment pass, as the trace is (ssr/trace.wgsl).
+@fragment
+fn fs_upsample(@builtin(position) position: vec4<f32>) -> UpsampleOutput {
+    let texel = vec2<i32>(position.xy);
     let surface = textureLoad(surface_position, texel, 0);
     var result = vec4<f32>(0.0);
     var fetches = 0.0;
@@ -150,7 +151,6 @@ fn upsample_main(@builtin(global_invocation_id) id: vec3<u32>) {
             fetches = best.fetches;
         }
     }
-    textureStore(hit_out, texel, result);
     // One ray serves the four pixels of its 2x2 block: a quarter of its fetches each.
-    textureStore(fetch_out, texel, vec4<f32>(0.25 * fetches, 0.0, 0.0, 0.0));
+    return UpsampleOutput(result, vec4<f32>(0.25 * fetches, 0.0, 0.0, 0.0));
 }

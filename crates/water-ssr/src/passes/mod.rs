@@ -52,20 +52,6 @@ pub(crate) fn texture_entry_for(
     }
 }
 
-/// A write-only 2D storage texture for compute.
-pub(crate) fn storage_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::StorageTexture {
-            access: wgpu::StorageTextureAccess::WriteOnly,
-            format,
-            view_dimension: wgpu::TextureViewDimension::D2,
-        },
-        count: None,
-    }
-}
-
 /// A compute pipeline over bind groups `layouts` (group 0 first).
 pub(crate) fn compute_pipeline(
     device: &wgpu::Device,

@@ -7,7 +7,7 @@ pub mod pyramid;
 
 use pyramid::{DepthPyramid, DepthPyramidPass};
 
-use crate::passes::{compute_pipeline, storage_entry, texel_view, texture_entry_for, uniform_buffer, uniform_entry};
+use crate::passes::{color_attachment, fullscreen_pipeline, opaque, texel_view, texture_entry_for, uniform_buffer, uniform_entry};
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
 use crate::targets::Target;
 use crate::uniforms::{CameraUniform, SsrUniform};
@@ -47,13 +47,10 @@ pub struct SsrTargets {
     pub pyramid: DepthPyramid,
     /// The half-resolution trace's outputs.
     pub half: HalfTargets,
-    size: (u32, u32),
     uniform_group: wgpu::BindGroup,
-    /// The trace writing [`Self::hit`] and [`Self::fetches`] directly.
-    full_group: wgpu::BindGroup,
-    /// The trace writing [`HalfTargets`].
-    half_group: wgpu::BindGroup,
-    /// The upsample from [`HalfTargets`] into [`Self::hit`] and [`Self::fetches`].
+    /// What the trace reads, at either resolution.
+    input_group: wgpu::BindGroup,
+    /// The upsample's inputs: [`HalfTargets`] and the water surface.
     upsample_group: wgpu::BindGroup,
 }
 
@@ -65,36 +62,43 @@ pub struct HalfTargets {
     pub fetches: Target,
     /// The traced pixel's normal and view depth ([`GUIDE_FORMAT`]).
     pub guide: Target,
-    size: (u32, u32),
 }
 
-/// Where one trace writes.
-struct TraceOutputs<'a> {
-    hit: &'a wgpu::TextureView,
-    fetches: &'a wgpu::TextureView,
-    guide: &'a wgpu::TextureView,
-}
-
-/// Timestamp writes of the trace's three compute passes.
+/// Timestamp writes of the trace's three passes.
 #[derive(Default)]
 pub struct SsrTimestamps<'a> {
-    /// The pyramid build.
+    /// The pyramid build (compute).
     pub pyramid: Option<wgpu::ComputePassTimestampWrites<'a>>,
     /// The trace.
-    pub trace: Option<wgpu::ComputePassTimestampWrites<'a>>,
+    pub trace: Option<wgpu::RenderPassTimestampWrites<'a>>,
     /// The upsample (an empty pass at full resolution, so that its timestamps exist).
-    pub upsample: Option<wgpu::ComputePassTimestampWrites<'a>>,
+    pub upsample: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
-/// One compute pipeline per tracing method, named.
+/// One method's trace pipelines: into the full-resolution targets, or into [`HalfTargets`].
+struct MethodPipelines {
+    full: wgpu::RenderPipeline,
+    half: wgpu::RenderPipeline,
+}
+
+impl MethodPipelines {
+    fn get(&self, resolution: TraceResolution) -> &wgpu::RenderPipeline {
+        match resolution {
+            TraceResolution::Full => &self.full,
+            TraceResolution::Half => &self.half,
+        }
+    }
+}
+
+/// The trace pipelines of every tracing method, named.
 struct TracePipelines {
-    linear: wgpu::ComputePipeline,
-    dda: wgpu::ComputePipeline,
-    hiz: wgpu::ComputePipeline,
+    linear: MethodPipelines,
+    dda: MethodPipelines,
+    hiz: MethodPipelines,
 }
 
 impl TracePipelines {
-    fn get(&self, method: TraceMethod) -> &wgpu::ComputePipeline {
+    fn get(&self, method: TraceMethod) -> &MethodPipelines {
         match method {
             TraceMethod::Linear => &self.linear,
             TraceMethod::Dda => &self.dda,
@@ -111,7 +115,7 @@ pub struct SsrPass {
     input_layout: wgpu::BindGroupLayout,
     pipelines: TracePipelines,
     upsample_layout: wgpu::BindGroupLayout,
-    upsample: wgpu::ComputePipeline,
+    upsample: wgpu::RenderPipeline,
     pyramid: DepthPyramidPass,
     no_normal: wgpu::TextureView,
     method: TraceMethod,
@@ -119,15 +123,13 @@ pub struct SsrPass {
     enabled: bool,
 }
 
-const WORKGROUP: u32 = 8;
-
 impl SsrPass {
     /// Builds the pyramid and trace pipelines.
     pub fn new(device: &wgpu::Device) -> Self {
-        let compute = wgpu::ShaderStages::COMPUTE;
+        let fragment = wgpu::ShaderStages::FRAGMENT;
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::uniform_layout"),
-            entries: &[uniform_entry(0, compute), uniform_entry(1, compute), uniform_entry(2, compute)],
+            entries: &[uniform_entry(0, fragment), uniform_entry(1, fragment), uniform_entry(2, fragment)],
         });
         let camera = uniform_buffer::<CameraUniform>(device, "SsrPass::camera");
         let settings = uniform_buffer::<SsrUniform>(device, "SsrPass::settings");
@@ -136,48 +138,62 @@ impl SsrPass {
         let input_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::input_layout"),
             entries: &[
-                texture_entry_for(compute, 0, wgpu::TextureSampleType::Depth, d2),
-                texture_entry_for(compute, 1, unfilterable, d2),
-                pyramid::storage_buffer_entry(2, true),
-                texture_entry_for(compute, 3, unfilterable, d2),
-                texture_entry_for(compute, 4, unfilterable, d2),
-                storage_entry(5, HIT_FORMAT),
-                storage_entry(6, FETCH_FORMAT),
-                storage_entry(7, GUIDE_FORMAT),
+                texture_entry_for(fragment, 0, wgpu::TextureSampleType::Depth, d2),
+                texture_entry_for(fragment, 1, unfilterable, d2),
+                pyramid::storage_buffer_entry(2, fragment, true),
+                texture_entry_for(fragment, 3, unfilterable, d2),
+                texture_entry_for(fragment, 4, unfilterable, d2),
             ],
         });
-        let pipeline = |method: TraceMethod| {
+        let layout = |label: &str, groups: &[&wgpu::BindGroupLayout]| {
+            let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &groups,
+                immediate_size: 0,
+            })
+        };
+        let trace_layout = layout("SsrPass::trace_layout", &[&uniform_layout, &input_layout]);
+        let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
+        let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
+        let pipelines = |method: TraceMethod| {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(&format!("SsrPass::shader_{method}")),
                 source: wgpu::ShaderSource::Wgsl(crate::shaders::ssr_trace_module(method).into()),
             });
-            compute_pipeline(device, &format!("SsrPass::pipeline_{method}"), &[&uniform_layout, &input_layout], &module, "trace_main")
+            let pipeline = |resolution: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
+                fullscreen_pipeline(device, &format!("SsrPass::pipeline_{method}_{resolution}"), &trace_layout, &module, entry, targets)
+            };
+            MethodPipelines {
+                full: pipeline("full", "fs_trace_full", &full_targets),
+                half: pipeline("half", "fs_trace_half", &half_targets),
+            }
         };
         let pipelines =
-            TracePipelines { linear: pipeline(TraceMethod::Linear), dda: pipeline(TraceMethod::Dda), hiz: pipeline(TraceMethod::HiZ) };
+            TracePipelines { linear: pipelines(TraceMethod::Linear), dda: pipelines(TraceMethod::Dda), hiz: pipelines(TraceMethod::HiZ) };
         let upsample_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::upsample_layout"),
             entries: &[
-                texture_entry_for(compute, 0, unfilterable, d2),
-                texture_entry_for(compute, 1, unfilterable, d2),
-                texture_entry_for(compute, 2, unfilterable, d2),
-                texture_entry_for(compute, 3, unfilterable, d2),
-                texture_entry_for(compute, 4, unfilterable, d2),
-                storage_entry(5, HIT_FORMAT),
-                storage_entry(6, FETCH_FORMAT),
+                texture_entry_for(fragment, 0, unfilterable, d2),
+                texture_entry_for(fragment, 1, unfilterable, d2),
+                texture_entry_for(fragment, 2, unfilterable, d2),
+                texture_entry_for(fragment, 3, unfilterable, d2),
+                texture_entry_for(fragment, 4, unfilterable, d2),
             ],
         });
         let upsample_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("SsrPass::upsample_shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::ssr_upsample_module().into()),
         });
-        let upsample = compute_pipeline(
+        // Group 0 is the trace's: the upsample reads only its camera.
+        let upsample_layout_groups = layout("SsrPass::upsample_pipeline_layout", &[&uniform_layout, &upsample_layout]);
+        let upsample = fullscreen_pipeline(
             device,
             "SsrPass::upsample_pipeline",
-            // Group 0 is the trace's: the upsample reads only its camera.
-            &[&uniform_layout, &upsample_layout],
+            &upsample_layout_groups,
             &upsample_module,
-            "upsample_main",
+            "fs_upsample",
+            &full_targets,
         );
         Self {
             camera,
@@ -199,7 +215,7 @@ impl SsrPass {
     /// The size-dependent resources over `inputs`, all of `size`; build them again when the
     /// inputs are recreated.
     pub fn targets(&self, device: &wgpu::Device, inputs: &SsrInputs<'_>, size: (u32, u32)) -> SsrTargets {
-        let usage = wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
         let hit = Target::with_usage(device, "SsrTargets::hit", size, HIT_FORMAT, usage);
         let fetches = Target::with_usage(device, "SsrTargets::fetches", size, FETCH_FORMAT, usage);
         let half_size = (size.0.div_ceil(2), size.1.div_ceil(2));
@@ -207,7 +223,6 @@ impl SsrPass {
             hit: Target::with_usage(device, "HalfTargets::hit", half_size, HIT_FORMAT, usage),
             fetches: Target::with_usage(device, "HalfTargets::fetches", half_size, FETCH_FORMAT, usage),
             guide: Target::with_usage(device, "HalfTargets::guide", half_size, GUIDE_FORMAT, usage),
-            size: half_size,
         };
         let pyramid = self.pyramid.pyramid(device, inputs.scene_depth, size).expect("sizes are checked against the device limits");
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -220,11 +235,17 @@ impl SsrPass {
             ],
         });
         let view = wgpu::BindingResource::TextureView;
-        let guide = &half.guide.view;
-        let full = TraceOutputs { hit: &hit.view, fetches: &fetches.view, guide };
-        let full_group = self.trace_group(device, "SsrTargets::full_group", inputs, &pyramid, full);
-        let half_out = TraceOutputs { hit: &half.hit.view, fetches: &half.fetches.view, guide };
-        let half_group = self.trace_group(device, "SsrTargets::half_group", inputs, &pyramid, half_out);
+        let input_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("SsrTargets::input_group"),
+            layout: &self.input_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.scene_depth) },
+                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.scene_normal.unwrap_or(&self.no_normal)) },
+                wgpu::BindGroupEntry { binding: 2, resource: pyramid.buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: view(inputs.surface_position) },
+                wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
+            ],
+        });
         let upsample_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::upsample_group"),
             layout: &self.upsample_layout,
@@ -234,37 +255,9 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 2, resource: view(&half.hit.view) },
                 wgpu::BindGroupEntry { binding: 3, resource: view(&half.fetches.view) },
                 wgpu::BindGroupEntry { binding: 4, resource: view(&half.guide.view) },
-                wgpu::BindGroupEntry { binding: 5, resource: view(&hit.view) },
-                wgpu::BindGroupEntry { binding: 6, resource: view(&fetches.view) },
             ],
         });
-        SsrTargets { hit, fetches, pyramid, half, size, uniform_group, full_group, half_group, upsample_group }
-    }
-
-    /// The trace's inputs and one set of outputs.
-    fn trace_group(
-        &self,
-        device: &wgpu::Device,
-        label: &str,
-        inputs: &SsrInputs<'_>,
-        pyramid: &DepthPyramid,
-        out: TraceOutputs<'_>,
-    ) -> wgpu::BindGroup {
-        let view = wgpu::BindingResource::TextureView;
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(label),
-            layout: &self.input_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.scene_depth) },
-                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.scene_normal.unwrap_or(&self.no_normal)) },
-                wgpu::BindGroupEntry { binding: 2, resource: pyramid.buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: view(inputs.surface_position) },
-                wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
-                wgpu::BindGroupEntry { binding: 5, resource: view(out.hit) },
-                wgpu::BindGroupEntry { binding: 6, resource: view(out.fetches) },
-                wgpu::BindGroupEntry { binding: 7, resource: view(out.guide) },
-            ],
-        })
+        SsrTargets { hit, fetches, pyramid, half, uniform_group, input_group, upsample_group }
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
@@ -285,34 +278,56 @@ impl SsrPass {
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>) {
         if self.enabled && self.method == TraceMethod::HiZ {
             self.pyramid.record(encoder, &targets.pyramid, timestamps.pyramid);
-        } else {
-            empty_pass(encoder, "SsrPass::no_pyramid", timestamps.pyramid);
+        } else if let Some(timestamps) = timestamps.pyramid {
+            drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("SsrPass::no_pyramid"),
+                timestamp_writes: Some(timestamps),
+            }));
         }
         let half = self.resolution == TraceResolution::Half;
-        let (group, size) = if half { (&targets.half_group, targets.half.size) } else { (&targets.full_group, targets.size) };
-        let mut pass =
-            encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("SsrPass::trace"), timestamp_writes: timestamps.trace });
-        pass.set_pipeline(self.pipelines.get(self.method));
-        pass.set_bind_group(0, &targets.uniform_group, &[]);
-        pass.set_bind_group(1, group, &[]);
-        pass.dispatch_workgroups(size.0.div_ceil(WORKGROUP), size.1.div_ceil(WORKGROUP), 1);
-        drop(pass);
-        if !half {
-            empty_pass(encoder, "SsrPass::no_upsample", timestamps.upsample);
-            return;
+        let clear = Some(wgpu::Color::TRANSPARENT);
+        let (hit, fetches) = if half { (&targets.half.hit, &targets.half.fetches) } else { (&targets.hit, &targets.fetches) };
+        let mut attachments = vec![color_attachment(&hit.view, clear), color_attachment(&fetches.view, clear)];
+        if half {
+            attachments.push(color_attachment(&targets.half.guide.view, clear));
         }
-        let mut pass = encoder
-            .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("SsrPass::upsample"), timestamp_writes: timestamps.upsample });
-        pass.set_pipeline(&self.upsample);
-        pass.set_bind_group(0, &targets.uniform_group, &[]);
-        pass.set_bind_group(1, &targets.upsample_group, &[]);
-        pass.dispatch_workgroups(targets.size.0.div_ceil(WORKGROUP), targets.size.1.div_ceil(WORKGROUP), 1);
+        let groups = [&targets.uniform_group, &targets.input_group];
+        let pipeline = self.pipelines.get(self.method).get(self.resolution);
+        fullscreen_pass(encoder, "SsrPass::trace", &attachments, Some((pipeline, &groups)), timestamps.trace);
+        if half {
+            let attachments = [color_attachment(&targets.hit.view, clear), color_attachment(&targets.fetches.view, clear)];
+            let groups = [&targets.uniform_group, &targets.upsample_group];
+            fullscreen_pass(encoder, "SsrPass::upsample", &attachments, Some((&self.upsample, &groups)), timestamps.upsample);
+        } else if timestamps.upsample.is_some() {
+            // Nothing to upsample: a pass that only keeps the guide, for the timestamps.
+            let attachments = [color_attachment(&targets.half.guide.view, None)];
+            fullscreen_pass(encoder, "SsrPass::no_upsample", &attachments, None, timestamps.upsample);
+        }
     }
 }
 
-/// An empty compute pass carrying `timestamps`, if there are any.
-fn empty_pass(encoder: &mut wgpu::CommandEncoder, label: &str, timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>) {
-    if let Some(timestamps) = timestamps {
-        drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: Some(timestamps) }));
+/// A render pass over `attachments` that draws the full-screen triangle with `draw`'s
+/// pipeline and bind groups (group 0 first), or draws nothing.
+fn fullscreen_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    attachments: &[Option<wgpu::RenderPassColorAttachment<'_>>],
+    draw: Option<(&wgpu::RenderPipeline, &[&wgpu::BindGroup])>,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: attachments,
+        depth_stencil_attachment: None,
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    if let Some((pipeline, groups)) = draw {
+        pass.set_pipeline(pipeline);
+        for (index, group) in groups.iter().enumerate() {
+            pass.set_bind_group(index as u32, *group, &[]);
+        }
+        pass.draw(0..3, 0..1);
     }
 }

@@ -117,7 +117,7 @@ impl DepthPyramidPass {
             label: Some("DepthPyramidPass::layout"),
             entries: &[
                 texture_entry_for(compute, 0, wgpu::TextureSampleType::Depth, wgpu::TextureViewDimension::D2),
-                storage_buffer_entry(1, false),
+                storage_buffer_entry(1, wgpu::ShaderStages::COMPUTE, false),
                 uniform_entry(2, compute),
                 uniform_entry(3, compute),
             ],
@@ -190,10 +190,10 @@ impl DepthPyramidPass {
 }
 
 /// A storage buffer binding for compute.
-pub(crate) fn storage_buffer_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+pub(crate) fn storage_buffer_entry(binding: u32, visibility: wgpu::ShaderStages, read_only: bool) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
+        visibility,
         ty: wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Storage { read_only },
             has_dynamic_offset: false,
