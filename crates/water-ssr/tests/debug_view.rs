@@ -8,7 +8,7 @@ use common::context;
 use water_ssr::passes::debug_view::{DebugView, DebugViewFrame, DebugViewPass, DebugViewUniform};
 use water_ssr::readback::{read_rgba8, Image};
 use water_ssr::targets::Target;
-use water_ssr::{Camera, FrameInput, GpuContext, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
+use water_ssr::{Camera, FrameInput, GpuContext, Renderer, RendererConfig, Scene, SsrSettings, TraceMethod, OFFSCREEN_FORMAT};
 
 const SIZE: (u32, u32) = (96, 64);
 
@@ -156,7 +156,9 @@ fn hit_mask_and_coverage_follow_the_trace_data() {
 fn fetch_heat_is_the_bottom_of_the_scale_without_tracing() {
     let ctx = context();
     let off = render_views(&ctx, Scene::default(), SsrSettings { enabled: false, ..Default::default() });
-    let on = render_views(&ctx, Scene::default(), SsrSettings::default());
+    // The linear march reads depth on every water pixel (Hi-Z skips the rays whose path
+    // misses the boat, most of them here).
+    let on = render_views(&ctx, Scene::default(), SsrSettings { method: TraceMethod::Linear, ..Default::default() });
     let heat = view_index(DebugView::FetchHeat);
     let water: Vec<(u32, u32)> = pixels(SIZE).filter(|&(x, y)| off.aux.pixel(x, y)[0] >= 0.5).collect();
     assert!(!water.is_empty());

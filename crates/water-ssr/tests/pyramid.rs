@@ -1,13 +1,15 @@
 //! The min-depth pyramid built by the GPU for an odd size (317x179) against a CPU
 //! min-reduction of the read-back scene depth, level by level; and the property the Hi-Z
-//! trace relies on: no pyramid texel is behind any level-0 depth under its UV rectangle.
+//! trace relies on: no pyramid texel is behind any level-0 depth under its UV rectangle; the
+//! occupied bounds (the UV rectangle of everything drawn) against the same reduction; and a
+//! view with nothing drawn, where Hi-Z skips every ray.
 
 mod common;
 
 use common::context;
-use water_ssr::passes::ssr::pyramid::{level_count, level_size};
+use water_ssr::passes::ssr::pyramid::{level_count, level_size, BOUNDS_LEVEL};
 use water_ssr::readback::{read_r32f, ScalarImage};
-use water_ssr::{Camera, FrameInput, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
+use water_ssr::{Camera, FrameInput, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, TraceMethod, OFFSCREEN_FORMAT};
 
 const SIZE: (u32, u32) = (317, 179);
 
@@ -61,10 +63,15 @@ fn pyramid_matches_a_cpu_min_reduction_at_an_odd_size() {
     assert_eq!(pyramid.levels(), level_count(SIZE));
     assert_eq!(pyramid.levels(), 9, "317x179 halves down to 1x1 in 9 levels");
     let mut expected = depth.clone();
+    let bounds_level = BOUNDS_LEVEL.min(pyramid.levels() - 1);
+    let mut bounds_expected = None;
     for level in 0..pyramid.levels() {
         let size = level_size(SIZE, level);
         if level > 0 {
             expected = reduce(&expected, size);
+        }
+        if level == bounds_level {
+            bounds_expected = Some(occupied_bounds(&expected));
         }
         let got = pyramid.read_level(&ctx.device, &ctx.queue, level).unwrap();
         assert_eq!((got.width, got.height), size, "level {level} size");
@@ -78,5 +85,46 @@ fn pyramid_matches_a_cpu_min_reduction_at_an_odd_size() {
         }
     }
     assert!(expected.data[0] < 1.0, "the top level holds the boat's nearest depth");
+    let bounds = pyramid.read_bounds(&ctx.device, &ctx.queue).unwrap();
+    let want = bounds_expected.expect("the bounds level exists").expect("the boat is drawn");
+    assert!(bounds.iter().zip(&want).all(|(g, w)| (g - w).abs() < 1e-6), "occupied bounds {bounds:?}, CPU {want:?}");
+    assert!(bounds[2] - bounds[0] < 0.9 && bounds[3] - bounds[1] < 0.9, "the boat does not fill the screen: {bounds:?}");
+    common::assert_clean(&ctx);
+}
+
+/// The UV rectangle `[min x, min y, max x, max y]` of the texels of `level` nearer than the
+/// far plane; `None` when there are none.
+fn occupied_bounds(level: &ScalarImage) -> Option<[f32; 4]> {
+    let drawn: Vec<(u32, u32)> =
+        (0..level.height).flat_map(|y| (0..level.width).map(move |x| (x, y))).filter(|&(x, y)| level.at(x, y) < 1.0).collect();
+    let (x0, x1) = (drawn.iter().map(|p| p.0).min()?, drawn.iter().map(|p| p.0).max()?);
+    let (y0, y1) = (drawn.iter().map(|p| p.1).min()?, drawn.iter().map(|p| p.1).max()?);
+    let (w, h) = (level.width as f32, level.height as f32);
+    Some([x0 as f32 / w, y0 as f32 / h, (x1 + 1) as f32 / w, (y1 + 1) as f32 / h])
+}
+
+/// Looking away from the boat nothing is drawn: the bounds are empty, and Hi-Z reads no depth
+/// for any water pixel, where the linear march still walks its steps.
+#[test]
+fn hiz_skips_every_ray_when_nothing_is_drawn() {
+    let ctx = context();
+    let d = Camera::default();
+    let camera = Camera { target: d.eye + (d.eye - d.target), ..d };
+    let size = (160, 90);
+    let fetches = |method| {
+        let frame = common::render(&ctx, &Scene::default(), &SsrSettings { method, ..SsrSettings::default() }, camera, size);
+        let water: Vec<usize> = (0..frame.aux.data.len() / 4).filter(|&i| frame.aux.data[4 * i] > 0.5).collect();
+        assert!(water.len() > 2000, "the view must show water: {} px", water.len());
+        water.iter().map(|&i| frame.aux.data[4 * i + 2]).sum::<f32>()
+    };
+    assert_eq!(fetches(TraceMethod::HiZ), 0.0, "Hi-Z reads nothing where nothing is drawn");
+    assert!(fetches(TraceMethod::Linear) > 0.0, "the linear march does not use the bounds");
+
+    let config = RendererConfig { size, output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
+    let target = Offscreen::new(&ctx.device, size).unwrap();
+    target.render(&ctx, &mut renderer, &FrameInput { camera, time: 0.0 }).unwrap();
+    let bounds = renderer.water_targets().ssr.pyramid.read_bounds(&ctx.device, &ctx.queue).unwrap();
+    assert!(bounds[0] > bounds[2] && bounds[1] > bounds[3], "empty bounds: {bounds:?}");
     common::assert_clean(&ctx);
 }

@@ -116,3 +116,32 @@ fn pixel_noise(texel: vec2<i32>) -> f32 {
     let p = vec2<f32>(texel);
     return fract(52.9829189 * fract(dot(p, vec2<f32>(0.06711056, 0.00583715))));
 }
+
+// The part [t0, t1] of the screen segment from `a` to `b` (UV, t in [0, 1]) that lies inside
+// the occupied bounds of the pyramid (everything drawn), grown by a pixel against rounding;
+// t0 > t1 when the segment misses them, and then no hit is possible. Only Hi-Z reads the
+// bounds, which the pyramid pass writes.
+fn occupied_span(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    let o = pyramid_layout.bounds;
+    let margin = 1.0 / screen_size();
+    let lo = vec2<f32>(pyramid[o], pyramid[o + 1u]) - margin;
+    let hi = vec2<f32>(pyramid[o + 2u], pyramid[o + 3u]) + margin;
+    let none = vec2<f32>(1.0, 0.0);
+    if any(lo > hi) {
+        return none;
+    }
+    let d = b - a;
+    var span = vec2<f32>(0.0, 1.0);
+    for (var axis = 0; axis < 2; axis++) {
+        if abs(d[axis]) < 1e-12 {
+            if a[axis] < lo[axis] || a[axis] > hi[axis] {
+                return none;
+            }
+        } else {
+            let t_lo = (lo[axis] - a[axis]) / d[axis];
+            let t_hi = (hi[axis] - a[axis]) / d[axis];
+            span = vec2<f32>(max(span.x, min(t_lo, t_hi)), min(span.y, max(t_lo, t_hi)));
+        }
+    }
+    return span;
+}

@@ -18,6 +18,12 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
         }
         default: {
             if dir.z > 0.0 {
+                // Skipped, as Hi-Z skips, when the ray's screen path misses everything drawn.
+                let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);
+                let span = occupied_span(project_uvz(origin).xy, project_uvz(end).xy);
+                if span.x > span.y {
+                    return Hit();
+                }
                 return dda_trace_ray(origin, dir, texel);
             }
             return hiz_trace_ray(origin, dir, texel);

@@ -11,8 +11,9 @@
 // - behind it, it descends a level;
 // - behind the stored depth at the finest level it has hit, if by at most `thickness`;
 //   a ray that passed behind a thicker surface steps on beside it at the finest level.
-// The first `hiz_start_steps` cells are walked at the finest level, for contact hits next
-// to the origin; `max_iterations` caps the loop. Rays toward the eye never get here:
+// The walk covers only the part of the segment inside the pyramid's occupied bounds (the
+// screen rectangle of everything drawn); the first `hiz_start_steps` cells are walked at the
+// finest level, for contact hits next to the origin; `max_iterations` caps the loop. Rays toward the eye never get here:
 // ssr/dispatch.wgsl gives them to the DDA.
 
 // The ray: start (uv, z) and its change over the whole segment t in [0, 1].
@@ -75,12 +76,18 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
         select(1.0 / ray.d.y, 3.4e38, abs(ray.d.y) < 1e-12),
     );
     let step_sign = select(vec2<f32>(0.0), vec2<f32>(1.0), ray.d.xy > vec2<f32>(0.0));
+    // Only the part of the path over something drawn can hit: most rays over open water
+    // never cross it and cost nothing more.
+    let span = occupied_span(ray.a.xy, ray.a.xy + ray.d.xy);
+    if span.x > span.y {
+        return hit;
+    }
 
-    var t = 0.0;
+    var t = span.x;
     let top = i32(ssr.pyramid_levels) - 1;
     var level = 0;
     var iterations = 0u;
-    while iterations < ssr.max_iterations && t <= 1.0 {
+    while iterations < ssr.max_iterations && t <= span.y {
         iterations += 1u;
         let p = hiz_at(ray, t);
         let cells = hiz_level_size(u32(level));

@@ -6,8 +6,10 @@
 // up by UV, so each texel takes the min over every texel of the level below whose rectangle
 // overlaps its own: 2x2 for even sizes, up to 3x3 along odd edges, where the halved size no
 // longer divides evenly. So a texel is never behind any depth under its rectangle, which is
-// what lets the trace skip a whole cell that the ray is in front of. One dispatch a level.
-// Needs ssr/pyramid_layout.wgsl.
+// what lets the trace skip a whole cell that the ray is in front of. One dispatch a level,
+// then one workgroup finds the occupied bounds: the UV rectangle of the texels of level
+// BOUNDS_LEVEL nearer than the far plane, so that Hi-Z can skip a ray whose screen path
+// misses everything drawn. Needs ssr/pyramid_layout.wgsl.
 
 @group(0) @binding(0) var depth_in: texture_depth_2d;
 @group(0) @binding(1) var<storage, read_write> pyramid: array<f32>;
@@ -52,4 +54,58 @@ fn reduce(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     pyramid[texel_index(coarser, id.x, id.y)] = nearest;
+}
+
+// Texels of the bounds level each invocation scans in turn.
+const BOUNDS_THREADS: u32 = 256u;
+const NONE: u32 = 0xffffffffu;
+
+// Occupied texel coordinates: min x, min y, then max x, max y (as NONE - max, so that all
+// four reduce by atomicMin).
+var<workgroup> extent: array<atomic<u32>, 4>;
+
+@compute @workgroup_size(256)
+fn bounds(@builtin(local_invocation_index) i: u32) {
+    if i < 4u {
+        atomicStore(&extent[i], NONE);
+    }
+    workgroupBarrier();
+    let level = pyramid_layout.levels[min(BOUNDS_LEVEL, pyramid_layout.count - 1u)];
+    var lo = vec2<u32>(NONE);
+    var hi = vec2<u32>(0u);
+    var any_drawn = false;
+    for (var k = i; k < level.y * level.z; k += BOUNDS_THREADS) {
+        if pyramid[level.x + k] < 1.0 {
+            let xy = vec2<u32>(k % level.y, k / level.y);
+            lo = min(lo, xy);
+            hi = max(hi, xy);
+            any_drawn = true;
+        }
+    }
+    if any_drawn {
+        atomicMin(&extent[0], lo.x);
+        atomicMin(&extent[1], lo.y);
+        atomicMin(&extent[2], NONE - hi.x);
+        atomicMin(&extent[3], NONE - hi.y);
+    }
+    workgroupBarrier();
+    if i == 0u {
+        let b = pyramid_layout.bounds;
+        let first = vec2<u32>(atomicLoad(&extent[0]), atomicLoad(&extent[1]));
+        if first.x == NONE {
+            pyramid[b] = 1.0;
+            pyramid[b + 1u] = 1.0;
+            pyramid[b + 2u] = 0.0;
+            pyramid[b + 3u] = 0.0;
+            return;
+        }
+        let last = vec2<u32>(NONE - atomicLoad(&extent[2]), NONE - atomicLoad(&extent[3]));
+        let size = vec2<f32>(f32(level.y), f32(level.z));
+        let lo_uv = vec2<f32>(first) / size;
+        let hi_uv = (vec2<f32>(last) + 1.0) / size;
+        pyramid[b] = lo_uv.x;
+        pyramid[b + 1u] = lo_uv.y;
+        pyramid[b + 2u] = hi_uv.x;
+        pyramid[b + 3u] = hi_uv.y;
+    }
 }

@@ -7,7 +7,9 @@
 struct PyramidLayout {
     // Number of levels.
     count: u32,
-    _pad0: u32,
+    // Offset of the occupied bounds after the levels: the UV rectangle (min x, min y, max x,
+    // max y) of every texel nearer than the far plane; min > max when there is none.
+    bounds: u32,
     _pad1: u32,
     _pad2: u32,
     // Per level: x = offset of its first texel, y = width, z = height, w unused.

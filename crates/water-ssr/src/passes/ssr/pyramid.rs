@@ -25,14 +25,21 @@ pub fn level_size((width, height): (u32, u32), level: u32) -> (u32, u32) {
     ((width >> level).max(1), (height >> level).max(1))
 }
 
+/// The level whose texels the occupied bounds are made of (or the top, when there are
+/// fewer): cells of 8x8 pixels, tight enough to skip most rays, few enough for one workgroup.
+/// Shared with WGSL.
+pub const BOUNDS_LEVEL: u32 = 3;
+
 /// `struct PyramidLayout` in `ssr/pyramid_layout.wgsl`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct PyramidLayoutUniform {
     /// Number of levels.
     pub count: u32,
+    /// Offset in the buffer, in texels, of the occupied bounds (four `f32` after the levels).
+    pub bounds: u32,
     /// Padding to 16 bytes.
-    pub _pad: [u32; 3],
+    pub _pad: [u32; 2],
     /// Per level: offset of its first texel, width, height, unused.
     pub levels: [[u32; 4]; MAX_PYRAMID_LEVELS],
 }
@@ -51,7 +58,7 @@ impl PyramidLayoutUniform {
             *slot = [offset, w, h, 0];
             offset += w * h;
         }
-        Some(Self { count, _pad: [0; 3], levels })
+        Some(Self { count, bounds: offset, _pad: [0; 2], levels })
     }
 
     /// Texels in all levels.
@@ -84,7 +91,20 @@ impl DepthPyramid {
     /// Reads level `level` back to the CPU (waits for the GPU), for tests and tools.
     pub fn read_level(&self, device: &wgpu::Device, queue: &wgpu::Queue, level: u32) -> Result<ScalarImage, ReadbackError> {
         let [offset, width, height, _] = self.layout.levels[level as usize];
-        let bytes = u64::from(width * height) * 4;
+        let data = self.read(device, queue, offset, width * height)?;
+        Ok(ScalarImage { width, height, data })
+    }
+
+    /// Reads the occupied bounds back (waits for the GPU): the UV rectangle `[min x, min y,
+    /// max x, max y]` of the texels of level [`BOUNDS_LEVEL`] (or the top) nearer than the far
+    /// plane, min > max when there are none. For tests and tools.
+    pub fn read_bounds(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<[f32; 4], ReadbackError> {
+        let data = self.read(device, queue, self.layout.bounds, 4)?;
+        Ok([data[0], data[1], data[2], data[3]])
+    }
+
+    fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue, offset: u32, texels: u32) -> Result<Vec<f32>, ReadbackError> {
+        let bytes = u64::from(texels) * 4;
         let staging = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("DepthPyramid::staging"),
             size: bytes,
@@ -95,22 +115,23 @@ impl DepthPyramid {
         encoder.copy_buffer_to_buffer(&self.buffer, u64::from(offset) * 4, &staging, 0, bytes);
         queue.submit([encoder.finish()]);
         let data = crate::readback::map_buffer(device, &staging)?;
-        Ok(ScalarImage { width, height, data: bytemuck::pod_collect_to_vec(&data) })
+        Ok(bytemuck::pod_collect_to_vec(&data))
     }
 }
 
-/// Builds a [`DepthPyramid`]: a copy of the depth into level 0, then one min reduction per
-/// level.
+/// Builds a [`DepthPyramid`]: a copy of the depth into level 0, one min reduction per level,
+/// then the occupied bounds.
 pub struct DepthPyramidPass {
     layout: wgpu::BindGroupLayout,
     copy_pipeline: wgpu::ComputePipeline,
     reduce_pipeline: wgpu::ComputePipeline,
+    bounds_pipeline: wgpu::ComputePipeline,
 }
 
 const WORKGROUP: u32 = 8;
 
 impl DepthPyramidPass {
-    /// The two compute pipelines.
+    /// The three compute pipelines.
     pub fn new(device: &wgpu::Device) -> Self {
         let compute = wgpu::ShaderStages::COMPUTE;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -130,6 +151,7 @@ impl DepthPyramidPass {
         Self {
             copy_pipeline: pipeline("DepthPyramidPass::copy_pipeline", "copy_level0"),
             reduce_pipeline: pipeline("DepthPyramidPass::reduce_pipeline", "reduce"),
+            bounds_pipeline: pipeline("DepthPyramidPass::bounds_pipeline", "bounds"),
             layout,
         }
     }
@@ -140,7 +162,7 @@ impl DepthPyramidPass {
         let layout = PyramidLayoutUniform::new(size)?;
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("DepthPyramid::buffer"),
-            size: u64::from(layout.texels()) * 4,
+            size: u64::from(layout.texels() + 4) * 4,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
@@ -170,8 +192,8 @@ impl DepthPyramidPass {
         Some(DepthPyramid { buffer, layout, layout_buffer, size, groups })
     }
 
-    /// Records the copy and every reduction, one dispatch each, in one compute pass (each
-    /// dispatch sees the previous one's writes).
+    /// Records the copy, every reduction and the bounds, one dispatch each, in one compute
+    /// pass (each dispatch sees the previous one's writes).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -186,6 +208,9 @@ impl DepthPyramidPass {
             let (w, h) = level_size(pyramid.size, level as u32);
             pass.dispatch_workgroups(w.div_ceil(WORKGROUP), h.div_ceil(WORKGROUP), 1);
         }
+        // One workgroup; any level's group binds the buffer and the layout it reads.
+        pass.set_pipeline(&self.bounds_pipeline);
+        pass.dispatch_workgroups(1, 1, 1);
     }
 }
 
