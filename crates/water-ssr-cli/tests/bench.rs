@@ -77,9 +77,9 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
         assert!(passes.keys().any(|k| k.contains("trace")), "a trace pass: {passes:?}");
         let mut sum = 0.0;
         for (name, s) in passes {
-            // The pyramid pass is empty unless the method is Hi-Z, and the upsample unless the
-            // trace is at half resolution: they may take no time.
-            let may_be_empty = name == "pyramid" || (name == "upsample" && res == "full");
+            // The pyramid pass is empty unless the method is Hi-Z, and the upsample and the
+            // retrace unless the trace is at half resolution: they may take no time.
+            let may_be_empty = name == "pyramid" || ((name == "upsample" || name == "retrace") && res == "full");
             stats_ok(&format!("{m} {res} {name}"), s, !may_be_empty);
             sum += s["mean"].as_f64().unwrap();
         }

@@ -1,8 +1,10 @@
 // fullscreen.wgsl: the vertex stage of every full-screen pass: one triangle covering the
-// screen, (-1,-1), (3,-1), (-1,3), drawn from the vertex index with no vertex buffer.
+// screen, (-1,-1), (3,-1), (-1,3), drawn from the vertex index with no vertex buffer. It lies
+// on the far plane, so that a pass tested against the water's depth ("greater") shades only
+// the pixels where water was drawn; passes without a depth attachment shade them all.
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
     let ndc = vec2<f32>(f32((index << 1u) & 2u) * 2.0 - 1.0, f32(index & 2u) * 2.0 - 1.0);
-    return vec4<f32>(ndc, 0.0, 1.0);
+    return vec4<f32>(ndc, 1.0, 1.0);
 }

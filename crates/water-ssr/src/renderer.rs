@@ -29,6 +29,9 @@ pub enum FramePass {
     Trace,
     /// The half-resolution trace's upsample (empty at full resolution).
     Upsample,
+    /// The full-resolution trace of the pixels the upsample could not blend (empty at full
+    /// resolution).
+    Retrace,
     /// The water's shading into the output.
     WaterShade,
     /// The boat over the water.
@@ -37,7 +40,7 @@ pub enum FramePass {
 
 impl FramePass {
     /// Every pass, in recording order.
-    pub const ALL: [FramePass; 9] = [
+    pub const ALL: [FramePass; 10] = [
         FramePass::Boat,
         FramePass::Clip,
         FramePass::Sky,
@@ -45,6 +48,7 @@ impl FramePass {
         FramePass::Pyramid,
         FramePass::Trace,
         FramePass::Upsample,
+        FramePass::Retrace,
         FramePass::WaterShade,
         FramePass::Overlay,
     ];
@@ -64,6 +68,7 @@ impl FramePass {
             FramePass::Pyramid => "pyramid",
             FramePass::Trace => "trace",
             FramePass::Upsample => "upsample",
+            FramePass::Retrace => "retrace",
             FramePass::WaterShade => "water shade",
             FramePass::Overlay => "overlay",
         }
@@ -250,19 +255,21 @@ impl Renderer {
         profiler.end(encoder, query);
 
         let debug = t.debug.as_ref().map(|d| (&d.reflection.view, &d.aux.view));
-        let water = [FramePass::WaterSurface, FramePass::Pyramid, FramePass::Trace, FramePass::Upsample, FramePass::WaterShade];
-        let [surface, pyramid, trace, upsample, shade] = water.map(|p| q(p, encoder));
+        let water =
+            [FramePass::WaterSurface, FramePass::Pyramid, FramePass::Trace, FramePass::Upsample, FramePass::Retrace, FramePass::WaterShade];
+        let [surface, pyramid, trace, upsample, retrace, shade] = water.map(|p| q(p, encoder));
         let timestamps = WaterTimestamps {
             surface: surface.render_pass_timestamp_writes(),
             ssr: SsrTimestamps {
                 pyramid: pyramid.compute_pass_timestamp_writes(),
                 trace: trace.render_pass_timestamp_writes(),
                 upsample: upsample.render_pass_timestamp_writes(),
+                retrace: retrace.render_pass_timestamp_writes(),
             },
             shade: shade.render_pass_timestamp_writes(),
         };
         self.water.record(encoder, &self.water_bindings, &WaterTargets { color: output, depth: &t.output_depth.view, debug }, timestamps);
-        for query in [surface, pyramid, trace, upsample, shade] {
+        for query in [surface, pyramid, trace, upsample, retrace, shade] {
             profiler.end(encoder, query);
         }
 

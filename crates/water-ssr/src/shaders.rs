@@ -97,9 +97,10 @@ pub fn ssr_trace_module(method: TraceMethod) -> String {
     module(&[&pick, COMMON, FULLSCREEN, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
 }
 
-/// Complete module source of the half-resolution upsample pass.
-pub fn ssr_upsample_module() -> String {
-    module(&[COMMON, FULLSCREEN, SSR_UPSAMPLE])
+/// Complete module source of the half-resolution upsample pass for `method`: the trace
+/// module and the upsample, which traces again where the half-resolution samples disagree.
+pub fn ssr_upsample_module(method: TraceMethod) -> String {
+    ssr_trace_module(method) + SSR_UPSAMPLE
 }
 
 /// Complete module source of the depth pyramid pass.
@@ -121,11 +122,11 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("water_surface".to_owned(), water_surface_module()),
         ("water_shade".to_owned(), water_shade_module()),
         ("pyramid".to_owned(), pyramid_module()),
-        ("ssr_upsample".to_owned(), ssr_upsample_module()),
         ("debug_view".to_owned(), debug_view_module()),
     ];
     for m in TraceMethod::ALL {
         all.push((format!("ssr_trace_{}", m.name()), ssr_trace_module(m)));
+        all.push((format!("ssr_upsample_{}", m.name()), ssr_upsample_module(m)));
     }
     all
 }

@@ -87,10 +87,12 @@ fn every_method_matches_the_planar_mirror_on_flat_water() {
 /// outline (water pixels with something other than water within two pixels), where a careless
 /// upsample would pull a hit or a miss across the edge, the half-resolution hits may not fall
 /// behind full resolution's against the mirror by more than [`IOU_MARGIN`] (measured: equal or
-/// better at all three cameras). FLIP over the hit pixels rises by 0.030, 0.029
-/// and 0.060 at these 320x180 images, whose mast and rails are one or two pixels wide: each
-/// camera is held to that plus [`FLIP_MARGIN`]. The bound (+0.02 at 640x360 on the
-/// calm, gentle and close-up cases) is `compare`'s to judge (`docs/quality.md`).
+/// better at all three cameras). Mean FLIP does not rise at all (measured -0.003, 0.000 and
+/// 0.000 at these 320x180 images, whose mast and rails are one or two pixels wide), because
+/// the pixels where the half-resolution samples disagree are traced again at full resolution;
+/// before that retrace it rose by 0.030, 0.029 and 0.060. Each camera is held to full
+/// resolution's FLIP plus [`FLIP_MARGIN`]. The bound (+0.02 at 640x360 on the calm,
+/// gentle and close-up cases) is `compare`'s to judge (`docs/quality.md`).
 #[test]
 fn half_resolution_costs_little_against_the_mirror() {
     let ctx = context();
@@ -110,14 +112,13 @@ fn half_resolution_costs_little_against_the_mirror() {
             "camera {k}: full {full:?}; half {halved:?}; {stray} changed off the outline; near the outline ({} px) IoU {edge_full:.3} full, {edge_half:.3} half",
             edge.len()
         );
-        if halved.flip > full.flip + 0.07 {
+        if halved.flip > full.flip + FLIP_MARGIN {
             save_failure(&format!("mirror_half_camera{k}"), &half_frame, &mirror, &halved);
         }
         results.push((k, full.flip, halved.flip, stray, edge.len(), edge_full, edge_half));
     }
-    const MEASURED_FLIP_RISE: [f64; 3] = [0.030, 0.029, 0.060];
     for (k, full, half, stray, edge, edge_full, edge_half) in results {
-        let bound = full + MEASURED_FLIP_RISE[k] + FLIP_MARGIN;
+        let bound = full + FLIP_MARGIN;
         assert!(half <= bound, "camera {k}: half-resolution FLIP {half:.3} vs {full:.3} at full (at most {bound:.3})");
         assert!(stray <= 5, "camera {k}: {stray} pixels change hit or miss at half resolution away from the mask's outline");
         assert!(edge > 100, "camera {k}: only {edge} pixels near the outline");

@@ -10,7 +10,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
-use water_ssr::{FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, SsrSettings, TraceMethod, TraceResolution, OFFSCREEN_FORMAT};
+use water_ssr::{
+    FrameInput, FramePass, GpuContext, Offscreen, Renderer, RendererConfig, SsrSettings, TraceMethod, TraceResolution, OFFSCREEN_FORMAT,
+};
 
 use crate::args::{CameraArgs, SsrArgs};
 use crate::output::{check_writable, write_file};
@@ -290,7 +292,7 @@ fn fetches(job: &Job<'_>) -> anyhow::Result<(f64, f64)> {
 
 /// Each run's mean trace time over the linear march's at the same size.
 fn fill_ratios(runs: &mut [Run]) {
-    let trace = |r: &Run| r.passes.iter().find(|(name, _)| name.contains("trace")).map(|(_, s)| s.mean);
+    let trace = |r: &Run| r.passes.get(FramePass::Trace.name()).map(|s| s.mean);
     // The full-resolution linear march is the baseline of every run at its size.
     let linear: Vec<((u32, u32), f64)> = runs
         .iter()
@@ -315,7 +317,7 @@ pub fn table(runs: &[Run]) -> String {
     );
     for r in runs {
         let f = &r.frame;
-        let trace = r.passes.iter().find(|(n, _)| n.contains("trace")).map_or("-".to_owned(), |(_, t)| format!("{:.3}", t.mean));
+        let trace = r.passes.get(FramePass::Trace.name()).map_or("-".to_owned(), |t| format!("{:.3}", t.mean));
         let ratio = r.trace_vs_linear.map_or("-".to_owned(), |x| format!("{x:.2}x"));
         let _ = writeln!(
             s,

@@ -18,15 +18,21 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
         }
         default: {
             if dir.z > 0.0 {
-                // Skipped, as Hi-Z skips, when the ray's screen path misses everything drawn.
-                let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);
-                let span = occupied_span(project_uvz(origin).xy, project_uvz(end).xy);
-                if span.x > span.y {
-                    return Hit();
-                }
                 return dda_trace_ray(origin, dir, texel);
             }
             return hiz_trace_ray(origin, dir, texel);
         }
     }
+}
+
+// Whether the ray can hit anything at all: for Hi-Z, whether its screen path meets the
+// pyramid's occupied bounds (a hit needs a drawn texel); the seed's march and the DDA always
+// try. Rays toward the eye, which Hi-Z hands to the DDA, are tested the same way.
+fn may_hit(origin: vec3<f32>, dir: vec3<f32>) -> bool {
+    if TRACE_METHOD != METHOD_HIZ {
+        return true;
+    }
+    let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);
+    let span = occupied_span(project_uvz(origin).xy, project_uvz(end).xy);
+    return span.x <= span.y;
 }

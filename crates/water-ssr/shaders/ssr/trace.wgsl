@@ -58,49 +58,57 @@ struct Traced {
     hit: vec4<f32>,
     // Depth (or pyramid) fetches made.
     fetches: f32,
-    // The traced pixel's water normal (xyz) and view depth (w; 0 = none), which
-    // ssr/upsample.wgsl compares each full-resolution pixel against.
-    guide: vec4<f32>,
 };
 
-// Traces target texel `out_texel`: one pixel at `scale` 1, the first water pixel of its 2x2
-// block at `scale` 2.
-fn trace_texel(out_texel: vec2<i32>, scale: i32) -> Traced {
-    let size = vec2<i32>(screen_size());
-    var texel = out_texel * scale;
-    var surface = vec4<f32>(0.0);
-    for (var k = 0; k < scale * scale && surface.w < 0.5; k++) {
-        let candidate = out_texel * scale + vec2<i32>(k % scale, k / scale);
-        if all(candidate < size) {
-            surface = visible_water(candidate);
-            texel = candidate;
-        }
-    }
-    var out = Traced(vec4<f32>(0.0), 0.0, vec4<f32>(0.0));
-    if surface.w < 0.5 {
-        return out;
-    }
-    let world = surface.xyz;
+// A water pixel and its reflected ray, before any tracing.
+struct RayStart {
+    texel: vec2<i32>,
+    // World-space water normal.
+    n: vec3<f32>,
+    // Reflected ray: view-space origin and unit direction, and the world direction.
+    origin: vec3<f32>,
+    dir: vec3<f32>,
+    r: vec3<f32>,
+};
+
+fn ray_start(texel: vec2<i32>, world: vec3<f32>) -> RayStart {
     let n = textureLoad(surface_normal, texel, 0).xyz;
+    let r = reflect(normalize(world - camera.eye.xyz), n);
     let origin = (camera.view * vec4<f32>(world, 1.0)).xyz;
-    out.guide = vec4<f32>(n, -origin.z);
-    if has_flag(SSR_ENABLED) {
-        let r = reflect(normalize(world - camera.eye.xyz), n);
-        let dir = normalize((camera.view * vec4<f32>(r, 0.0)).xyz);
-        let hit = trace_ray(origin, dir, texel);
-        out.fetches = f32(hit.fetches);
-        if hit.found {
-            let c = confidence(hit, dir, r);
-            if c > 0.0 {
-                out.hit = vec4<f32>(hit.uv, c, hit.distance);
-            }
+    return RayStart(texel, n, origin, normalize((camera.view * vec4<f32>(r, 0.0)).xyz), r);
+}
+
+// Traces and validates `start`'s ray.
+fn trace_start(start: RayStart) -> Traced {
+    var out = Traced(vec4<f32>(0.0), 0.0);
+    let hit = trace_ray(start.origin, start.dir, start.texel);
+    out.fetches = f32(hit.fetches);
+    if hit.found {
+        let c = confidence(hit, start.dir, start.r);
+        if c > 0.0 {
+            out.hit = vec4<f32>(hit.uv, c, hit.distance);
         }
     }
     return out;
 }
 
-// A full-screen fragment pass rather than a compute dispatch: the work per pixel is the same,
-// and llvmpipe runs compute invocations at several times a fragment's fixed cost.
+// The whole trace of one full-resolution pixel (the upsample's retrace).
+fn trace_pixel(texel: vec2<i32>) -> Traced {
+    let surface = visible_water(texel);
+    if surface.w < 0.5 || !has_flag(SSR_ENABLED) {
+        return Traced(vec4<f32>(0.0), 0.0);
+    }
+    let start = ray_start(texel, surface.xyz);
+    if !may_hit(start.origin, start.dir) {
+        return Traced(vec4<f32>(0.0), 0.0);
+    }
+    return trace_start(start);
+}
+
+// Full-screen fragment passes rather than compute dispatches: no storage textures, which
+// WebGL2 lacks. Pixels with nothing to trace are discarded and keep the targets' cleared
+// zeros (a miss, no fetches): on llvmpipe a discard is what lets a block of pixels skip the
+// rest of the shader, which otherwise runs, masked, for pixels that returned early.
 struct FullOutput {
     @location(0) hit: vec4<f32>,
     @location(1) fetches: vec4<f32>,
@@ -108,18 +116,50 @@ struct FullOutput {
 
 @fragment
 fn fs_trace_full(@builtin(position) position: vec4<f32>) -> FullOutput {
-    let traced = trace_texel(vec2<i32>(position.xy), 1);
+    let texel = vec2<i32>(position.xy);
+    let surface = visible_water(texel);
+    if surface.w < 0.5 || !has_flag(SSR_ENABLED) {
+        discard;
+    }
+    let start = ray_start(texel, surface.xyz);
+    if !may_hit(start.origin, start.dir) {
+        discard;
+    }
+    let traced = trace_start(start);
     return FullOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0));
 }
 
 struct HalfOutput {
     @location(0) hit: vec4<f32>,
     @location(1) fetches: vec4<f32>,
+    // The traced pixel's water normal (xyz) and view depth (w; 0 = none), which
+    // ssr/upsample.wgsl compares each full-resolution pixel against.
     @location(2) guide: vec4<f32>,
 };
 
+// One ray per 2x2 block, from its first pixel of visible water; the guide is written for
+// every block with water, traced or not.
 @fragment
 fn fs_trace_half(@builtin(position) position: vec4<f32>) -> HalfOutput {
-    let traced = trace_texel(vec2<i32>(position.xy), 2);
-    return HalfOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0), traced.guide);
+    let size = vec2<i32>(screen_size());
+    let block = vec2<i32>(position.xy) * 2;
+    var texel = block;
+    var surface = vec4<f32>(0.0);
+    for (var k = 0; k < 4 && surface.w < 0.5; k++) {
+        let candidate = block + vec2<i32>(k & 1, k >> 1u);
+        if all(candidate < size) {
+            surface = visible_water(candidate);
+            texel = candidate;
+        }
+    }
+    if surface.w < 0.5 {
+        discard;
+    }
+    let start = ray_start(texel, surface.xyz);
+    let guide = vec4<f32>(start.n, -start.origin.z);
+    if !has_flag(SSR_ENABLED) || !may_hit(start.origin, start.dir) {
+        return HalfOutput(vec4<f32>(0.0), vec4<f32>(0.0), guide);
+    }
+    let traced = trace_start(start);
+    return HalfOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0), guide);
 }

@@ -6,28 +6,39 @@
 // the traced point lies to this pixel's tangent plane (so that water receding toward the
 // horizon, whose depth changes fast from pixel to pixel, still counts as one surface) and by
 // how well their water normals agree. Samples traced on something other than visible water
-// carry no weight, so a reflection never crosses the hull's edge; where every weight vanishes
-// (a depth edge), the valid sample most like this pixel is taken. Each sample's hit UV is
+// carry no weight, so a reflection never crosses the hull's edge. Each sample's hit UV is
 // first moved from the pixel it traced to this one along the hits' screen gradient, estimated
 // from the four samples: a low camera's reflections move fast from pixel to pixel, and without
 // the move they came out a pixel off. Hit UVs and distances are averaged weighed by
-// confidence, so a miss lowers the confidence without pulling the UV. Needs common.wgsl and
-// fullscreen.wgsl.
+// confidence.
+//
+// Where the samples that count do not agree (some hit and some miss, at the reflection's
+// outline; or they hit different surfaces, where the hit distance jumps), or where none counts
+// (a depth edge), no blend of them is right: the pixel is marked (depth 0 in the retrace mask,
+// which is cleared to 1), and the retrace pass, depth-tested against the mask, traces just
+// those pixels again at full resolution with the trace pass's own code. They are a few
+// percent of the pixels. A separate, depth-tested pass rather than a branch: llvmpipe runs a
+// branch's code for every pixel of a block, and rejects a block by depth before shading it.
+// Needs ssr/trace.wgsl and all it needs.
 
-@group(0) @binding(0) var<uniform> camera: Camera;
-
-@group(1) @binding(0) var surface_position: texture_2d<f32>;
-@group(1) @binding(1) var surface_normal: texture_2d<f32>;
 // Half resolution: hit UV, confidence, distance; fetches; traced normal (xyz) and view depth
 // (w, 0 where no water was traced).
-@group(1) @binding(2) var half_hit: texture_2d<f32>;
-@group(1) @binding(3) var half_fetches: texture_2d<f32>;
-@group(1) @binding(4) var half_guide: texture_2d<f32>;
+@group(2) @binding(0) var half_hit: texture_2d<f32>;
+@group(2) @binding(1) var half_fetches: texture_2d<f32>;
+@group(2) @binding(2) var half_guide: texture_2d<f32>;
 
 // Distance from this pixel's tangent plane, as a fraction of its view depth, at which a
-// sample's weight reaches zero; and the normal agreement exponent.
+// sample's weight reaches zero.
 const PLANE_TOLERANCE: f32 = 0.03;
-const NORMAL_POWER: f32 = 8.0;
+
+// How well a sample's water normal agrees with this pixel's: the cosine to the 8th power,
+// as three squarings (pow is exp and log on llvmpipe).
+fn normal_agreement(n: vec3<f32>, sample_n: vec3<f32>) -> f32 {
+    let c = max(dot(n, sample_n), 0.0);
+    let c2 = c * c;
+    let c4 = c2 * c2;
+    return c4 * c4;
+}
 
 // View depth at which the eye ray through `pixel` (full-resolution pixel coordinates) meets
 // the plane through view-space `point` with view-space normal `n`; `fallback` when the ray
@@ -46,8 +57,8 @@ fn plane_depth(pixel: vec2<f32>, point: vec3<f32>, n: vec3<f32>, fallback: f32) 
 
 // A sample's (or a sum of samples') weight, then its hit and fetches: confidence, UV,
 // distance, fetches.
-// A sum of weighted samples, or the best single sample: its weight, hit and fetches. In a
-// sum, hit.xy and hit.w (UV and distance) are weighted by confidence as well.
+// A sum of weighted samples: weight, hit (x, y the UV and w the distance, each times
+// confidence; z the confidence) and fetches.
 struct Blend {
     weight: f32,
     hit: vec4<f32>,
@@ -83,74 +94,82 @@ fn uv_gradient(h: array<vec4<f32>, 4>) -> array<vec2<f32>, 2> {
 struct UpsampleOutput {
     @location(0) hit: vec4<f32>,
     @location(1) fetches: vec4<f32>,
+    // 0: trace this pixel again; 1: blended.
+    @builtin(frag_depth) retrace_mask: f32,
 };
 
-// A full-screen fragment pass, as the trace is (ssr/trace.wgsl).
 @fragment
 fn fs_upsample(@builtin(position) position: vec4<f32>) -> UpsampleOutput {
     let texel = vec2<i32>(position.xy);
     let surface = textureLoad(surface_position, texel, 0);
-    var result = vec4<f32>(0.0);
-    var fetches = 0.0;
-    if surface.w > 0.5 {
-        let n = textureLoad(surface_normal, texel, 0).xyz;
-        let point = (camera.view * vec4<f32>(surface.xyz, 1.0)).xyz;
-        let n_view = (camera.view * vec4<f32>(n, 0.0)).xyz;
-        let depth = -point.z;
-        let half_size = vec2<i32>(textureDimensions(half_hit));
-        // This pixel's centre in half-resolution texel coordinates.
-        let p = (vec2<f32>(texel) + 0.5) * 0.5 - 0.5;
-        let base = vec2<i32>(floor(p));
-        let f = p - floor(p);
-        // hit: x, y the UV and w the distance, each times confidence; z the confidence.
-        var coords: array<vec2<i32>, 4>;
-        var hits: array<vec4<f32>, 4>;
-        for (var k = 0; k < 4; k++) {
-            coords[k] = clamp(base + vec2<i32>(k & 1, k >> 1u), vec2<i32>(0), half_size - 1);
-            hits[k] = textureLoad(half_hit, coords[k], 0);
+    if surface.w < 0.5 {
+        discard;
+    }
+    let n = textureLoad(surface_normal, texel, 0).xyz;
+    let point = (camera.view * vec4<f32>(surface.xyz, 1.0)).xyz;
+    let n_view = (camera.view * vec4<f32>(n, 0.0)).xyz;
+    let depth = -point.z;
+    let half_size = vec2<i32>(textureDimensions(half_hit));
+    // This pixel's centre in half-resolution texel coordinates.
+    let p = (vec2<f32>(texel) + 0.5) * 0.5 - 0.5;
+    let base = vec2<i32>(floor(p));
+    let f = p - floor(p);
+    var coords: array<vec2<i32>, 4>;
+    var hits: array<vec4<f32>, 4>;
+    for (var k = 0; k < 4; k++) {
+        coords[k] = clamp(base + vec2<i32>(k & 1, k >> 1u), vec2<i32>(0), half_size - 1);
+        hits[k] = textureLoad(half_hit, coords[k], 0);
+    }
+    let gradient = uv_gradient(hits);
+    var sum = Blend(0.0, vec4<f32>(0.0), 0.0);
+    // The first sample that counts, and whether every other one agrees with it.
+    var first = vec4<f32>(-1.0);
+    var agree = true;
+    for (var k = 0; k < 4; k++) {
+        let offset = vec2<i32>(k & 1, k >> 1u);
+        let s = coords[k];
+        let guide = textureLoad(half_guide, s, 0);
+        if guide.w <= 0.0 {
+            continue;
         }
-        let gradient = uv_gradient(hits);
-        var sum = Blend(0.0, vec4<f32>(0.0), 0.0);
-        var best = Blend(0.0, vec4<f32>(0.0), 0.0);
-        for (var k = 0; k < 4; k++) {
-            let offset = vec2<i32>(k & 1, k >> 1u);
-            let s = coords[k];
-            let guide = textureLoad(half_guide, s, 0);
-            if guide.w <= 0.0 {
-                continue;
-            }
-            let bilinear = mix(1.0 - f.x, f.x, f32(offset.x)) * mix(1.0 - f.y, f.y, f32(offset.y));
-            // The sample traced its block's first water pixel, most often the top-left one.
-            let traced = vec2<f32>(s * 2) + 0.5;
-            let expected = plane_depth(traced, point, n_view, depth);
-            let off_plane = abs(guide.w - expected) / (PLANE_TOLERANCE * depth);
-            let similar = max(0.0, 1.0 - off_plane) * pow(max(dot(n, guide.xyz), 0.0), NORMAL_POWER);
-            var hit = hits[k];
-            // Moved from the traced pixel to this one along the hits' screen gradient: a
-            // reflection moves with the pixel that shows it.
-            let moved = vec2<f32>(texel) + 0.5 - traced;
-            hit = vec4<f32>(hit.xy + gradient[0] * moved.x + gradient[1] * moved.y, hit.zw);
-            let sample_fetches = textureLoad(half_fetches, s, 0).x;
-            let w = bilinear * similar;
-            let weighted = vec4<f32>(hit.z * hit.xy, hit.z, hit.z * hit.w);
-            sum = Blend(sum.weight + w, sum.hit + w * weighted, sum.fetches + w * sample_fetches);
-            // Never zero for a valid sample, so that the fallback below always has one.
-            let likeness = similar + 1e-3 / (1.0 + off_plane);
-            if likeness > best.weight {
-                best = Blend(likeness, hit, sample_fetches);
-            }
+        let bilinear = mix(1.0 - f.x, f.x, f32(offset.x)) * mix(1.0 - f.y, f.y, f32(offset.y));
+        // The sample traced its block's first water pixel, most often the top-left one.
+        let traced = vec2<f32>(s * 2) + 0.5;
+        let expected = plane_depth(traced, point, n_view, depth);
+        let off_plane = abs(guide.w - expected) / (PLANE_TOLERANCE * depth);
+        let w = bilinear * max(0.0, 1.0 - off_plane) * normal_agreement(n, guide.xyz);
+        if w <= 0.0 {
+            continue;
         }
-        if sum.weight > 1e-4 {
-            let confidence = sum.hit.z;
-            if confidence > 0.0 {
-                result = vec4<f32>(sum.hit.xy / confidence, confidence / sum.weight, sum.hit.w / confidence);
-            }
-            fetches = sum.fetches / sum.weight;
-        } else if best.weight > 0.0 {
-            result = best.hit;
-            fetches = best.fetches;
+        // Moved from the traced pixel to this one along the hits' screen gradient: a
+        // reflection moves with the pixel that shows it.
+        let moved = vec2<f32>(texel) + 0.5 - traced;
+        let hit = vec4<f32>(hits[k].xy + gradient[0] * moved.x + gradient[1] * moved.y, hits[k].zw);
+        if first.x < -0.5 {
+            first = hit;
+        } else if (hit.z > 0.0) != (first.z > 0.0) || (hit.z > 0.0 && !same_surface(hit, first)) {
+            agree = false;
         }
+        let weighted = vec4<f32>(hit.z * hit.xy, hit.z, hit.z * hit.w);
+        sum = Blend(sum.weight + w, sum.hit + w * weighted, sum.fetches + w * textureLoad(half_fetches, s, 0).x);
     }
     // One ray serves the four pixels of its 2x2 block: a quarter of its fetches each.
-    return UpsampleOutput(result, vec4<f32>(0.25 * fetches, 0.0, 0.0, 0.0));
+    let shared_fetches = 0.25 * sum.fetches / max(sum.weight, 1e-6);
+    if !agree || sum.weight <= 1e-4 {
+        return UpsampleOutput(vec4<f32>(0.0), vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 0.0);
+    }
+    var result = vec4<f32>(0.0);
+    let confidence = sum.hit.z;
+    if confidence > 0.0 {
+        result = vec4<f32>(sum.hit.xy / confidence, confidence / sum.weight, sum.hit.w / confidence);
+    }
+    return UpsampleOutput(result, vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 1.0);
+}
+
+// The marked pixels, traced at full resolution. Their fetches are the retrace's alone: the
+// quarter share of the half-resolution ray they also had is dropped with the upsample's value.
+@fragment
+fn fs_retrace(@builtin(position) position: vec4<f32>) -> FullOutput {
+    let traced = trace_pixel(vec2<i32>(position.xy));
+    return FullOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0));
 }

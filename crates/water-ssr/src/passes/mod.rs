@@ -76,8 +76,23 @@ pub(crate) fn compute_pipeline(
     })
 }
 
+/// Which pixels a full-screen pass shades, and its depth attachment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Coverage {
+    /// Every pixel; no depth attachment.
+    All,
+    /// Only where the attached depth is nearer than the far plane: the triangle lies on the
+    /// far plane (`fullscreen.wgsl`) and passes a "greater" test there, so the other pixels
+    /// are rejected before their fragment shader runs. With the water's depth attached (read
+    /// only, [`read_only_depth_attachment`]) that is where water was drawn.
+    Depth,
+    /// Every pixel, writing the fragment shader's depth (a mask for a later
+    /// [`Coverage::Depth`] pass).
+    WritesMask,
+}
+
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
-/// `targets`, without depth.
+/// `targets` over `coverage`.
 pub(crate) fn fullscreen_pipeline(
     device: &wgpu::Device,
     label: &str,
@@ -85,13 +100,18 @@ pub(crate) fn fullscreen_pipeline(
     module: &wgpu::ShaderModule,
     fragment: &str,
     targets: &[Option<wgpu::ColorTargetState>],
+    coverage: Coverage,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
         vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
         primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
+        depth_stencil: match coverage {
+            Coverage::All => None,
+            Coverage::Depth => Some(depth_state(wgpu::CompareFunction::Greater, false)),
+            Coverage::WritesMask => Some(depth_state(wgpu::CompareFunction::Always, true)),
+        },
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: Default::default(), targets }),
         multiview_mask: None,
@@ -149,6 +169,11 @@ pub(crate) fn depth_attachment(view: &wgpu::TextureView, clear: bool) -> Option<
         depth_ops: Some(wgpu::Operations { load, store: wgpu::StoreOp::Store }),
         stencil_ops: None,
     })
+}
+
+/// A depth target as a read-only attachment, for passes of [`Coverage::Depth`].
+pub(crate) fn read_only_depth_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassDepthStencilAttachment<'_>> {
+    Some(wgpu::RenderPassDepthStencilAttachment { view, depth_ops: None, stencil_ops: None })
 }
 
 /// A 1x1 sampled texture of `format` (plus `usage`), zero until something writes it (wgpu

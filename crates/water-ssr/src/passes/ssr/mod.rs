@@ -7,9 +7,12 @@ pub mod pyramid;
 
 use pyramid::{DepthPyramid, DepthPyramidPass};
 
-use crate::passes::{color_attachment, fullscreen_pipeline, opaque, texel_view, texture_entry_for, uniform_buffer, uniform_entry};
+use crate::passes::{
+    color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, texel_view, texture_entry_for,
+    uniform_buffer, uniform_entry, Coverage,
+};
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
-use crate::targets::Target;
+use crate::targets::{Target, DEPTH_FORMAT};
 use crate::uniforms::{CameraUniform, SsrUniform};
 
 /// Format of [`SsrTargets::hit`]: hit UV (xy), confidence (z, 0 = miss), hit distance in
@@ -47,10 +50,14 @@ pub struct SsrTargets {
     pub pyramid: DepthPyramid,
     /// The half-resolution trace's outputs.
     pub half: HalfTargets,
+    /// Depth 0 where the upsample found no blend of the half-resolution samples right, 1
+    /// (the far plane) elsewhere: the retrace's depth test passes only there, so on a
+    /// rasteriser that tests depth before shading, only those pixels pay for a trace.
+    pub retrace_mask: Target,
     uniform_group: wgpu::BindGroup,
     /// What the trace reads, at either resolution.
     input_group: wgpu::BindGroup,
-    /// The upsample's inputs: [`HalfTargets`] and the water surface.
+    /// The upsample's own inputs, [`HalfTargets`] (it reads the trace's too).
     upsample_group: wgpu::BindGroup,
 }
 
@@ -73,16 +80,22 @@ pub struct SsrTimestamps<'a> {
     pub trace: Option<wgpu::RenderPassTimestampWrites<'a>>,
     /// The upsample (an empty pass at full resolution, so that its timestamps exist).
     pub upsample: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// The retrace of the pixels the upsample marked (empty at full resolution).
+    pub retrace: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
-/// One method's trace pipelines: into the full-resolution targets, or into [`HalfTargets`].
+/// One method's pipelines: the trace into the full-resolution targets, or into
+/// [`HalfTargets`]; the upsample from those, which marks the pixels it cannot blend in
+/// [`SsrTargets::retrace_mask`]; and the full-resolution retrace of the marked pixels.
 struct MethodPipelines {
     full: wgpu::RenderPipeline,
     half: wgpu::RenderPipeline,
+    upsample: wgpu::RenderPipeline,
+    retrace: wgpu::RenderPipeline,
 }
 
 impl MethodPipelines {
-    fn get(&self, resolution: TraceResolution) -> &wgpu::RenderPipeline {
+    fn trace(&self, resolution: TraceResolution) -> &wgpu::RenderPipeline {
         match resolution {
             TraceResolution::Full => &self.full,
             TraceResolution::Half => &self.half,
@@ -98,6 +111,47 @@ struct TracePipelines {
 }
 
 impl TracePipelines {
+    /// Every method's pipelines: the traces over `trace_layout`, the upsamples over
+    /// `upsample_layout`.
+    fn new(device: &wgpu::Device, trace_layout: &wgpu::PipelineLayout, upsample_layout: &wgpu::PipelineLayout) -> Self {
+        let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
+        let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
+        let shader = |label: String, source: String| {
+            device
+                .create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&label), source: wgpu::ShaderSource::Wgsl(source.into()) })
+        };
+        let method = |method: TraceMethod| {
+            let trace = shader(format!("SsrPass::shader_{method}"), crate::shaders::ssr_trace_module(method));
+            let upsample = shader(format!("SsrPass::upsample_shader_{method}"), crate::shaders::ssr_upsample_module(method));
+            let label = |name: &str| format!("SsrPass::pipeline_{method}_{name}");
+            MethodPipelines {
+                full: fullscreen_pipeline(device, &label("full"), trace_layout, &trace, "fs_trace_full", &full_targets, Coverage::Depth),
+                // Half-size targets: the full-size water depth cannot be attached.
+                half: fullscreen_pipeline(device, &label("half"), trace_layout, &trace, "fs_trace_half", &half_targets, Coverage::All),
+                // It writes the retrace mask as its depth, so it cannot also test the water's.
+                upsample: fullscreen_pipeline(
+                    device,
+                    &label("upsample"),
+                    upsample_layout,
+                    &upsample,
+                    "fs_upsample",
+                    &full_targets,
+                    Coverage::WritesMask,
+                ),
+                retrace: fullscreen_pipeline(
+                    device,
+                    &label("retrace"),
+                    upsample_layout,
+                    &upsample,
+                    "fs_retrace",
+                    &full_targets,
+                    Coverage::Depth,
+                ),
+            }
+        };
+        Self { linear: method(TraceMethod::Linear), dda: method(TraceMethod::Dda), hiz: method(TraceMethod::HiZ) }
+    }
+
     fn get(&self, method: TraceMethod) -> &MethodPipelines {
         match method {
             TraceMethod::Linear => &self.linear,
@@ -115,7 +169,6 @@ pub struct SsrPass {
     input_layout: wgpu::BindGroupLayout,
     pipelines: TracePipelines,
     upsample_layout: wgpu::BindGroupLayout,
-    upsample: wgpu::RenderPipeline,
     pyramid: DepthPyramidPass,
     no_normal: wgpu::TextureView,
     method: TraceMethod,
@@ -153,48 +206,17 @@ impl SsrPass {
                 immediate_size: 0,
             })
         };
-        let trace_layout = layout("SsrPass::trace_layout", &[&uniform_layout, &input_layout]);
-        let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
-        let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
-        let pipelines = |method: TraceMethod| {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(&format!("SsrPass::shader_{method}")),
-                source: wgpu::ShaderSource::Wgsl(crate::shaders::ssr_trace_module(method).into()),
-            });
-            let pipeline = |resolution: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>]| {
-                fullscreen_pipeline(device, &format!("SsrPass::pipeline_{method}_{resolution}"), &trace_layout, &module, entry, targets)
-            };
-            MethodPipelines {
-                full: pipeline("full", "fs_trace_full", &full_targets),
-                half: pipeline("half", "fs_trace_half", &half_targets),
-            }
-        };
-        let pipelines =
-            TracePipelines { linear: pipelines(TraceMethod::Linear), dda: pipelines(TraceMethod::Dda), hiz: pipelines(TraceMethod::HiZ) };
         let upsample_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::upsample_layout"),
             entries: &[
                 texture_entry_for(fragment, 0, unfilterable, d2),
                 texture_entry_for(fragment, 1, unfilterable, d2),
                 texture_entry_for(fragment, 2, unfilterable, d2),
-                texture_entry_for(fragment, 3, unfilterable, d2),
-                texture_entry_for(fragment, 4, unfilterable, d2),
             ],
         });
-        let upsample_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("SsrPass::upsample_shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::ssr_upsample_module().into()),
-        });
-        // Group 0 is the trace's: the upsample reads only its camera.
-        let upsample_layout_groups = layout("SsrPass::upsample_pipeline_layout", &[&uniform_layout, &upsample_layout]);
-        let upsample = fullscreen_pipeline(
-            device,
-            "SsrPass::upsample_pipeline",
-            &upsample_layout_groups,
-            &upsample_module,
-            "fs_upsample",
-            &full_targets,
-        );
+        let trace_layout = layout("SsrPass::trace_layout", &[&uniform_layout, &input_layout]);
+        let upsample_pipeline_layout = layout("SsrPass::upsample_pipeline_layout", &[&uniform_layout, &input_layout, &upsample_layout]);
+        let pipelines = TracePipelines::new(device, &trace_layout, &upsample_pipeline_layout);
         Self {
             camera,
             settings,
@@ -202,7 +224,6 @@ impl SsrPass {
             input_layout,
             pipelines,
             upsample_layout,
-            upsample,
             pyramid: DepthPyramidPass::new(device),
             // A zero normal: the back-face test's dot product is then 0 and refuses nothing.
             no_normal: texel_view(device, "SsrPass::no_normal", wgpu::TextureFormat::Rgba16Float, wgpu::TextureUsages::empty()),
@@ -224,6 +245,8 @@ impl SsrPass {
             fetches: Target::with_usage(device, "HalfTargets::fetches", half_size, FETCH_FORMAT, usage),
             guide: Target::with_usage(device, "HalfTargets::guide", half_size, GUIDE_FORMAT, usage),
         };
+        let retrace_mask =
+            Target::with_usage(device, "SsrTargets::retrace_mask", size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let pyramid = self.pyramid.pyramid(device, inputs.scene_depth, size).expect("sizes are checked against the device limits");
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::uniform_group"),
@@ -250,14 +273,12 @@ impl SsrPass {
             label: Some("SsrTargets::upsample_group"),
             layout: &self.upsample_layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.surface_position) },
-                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.surface_normal) },
-                wgpu::BindGroupEntry { binding: 2, resource: view(&half.hit.view) },
-                wgpu::BindGroupEntry { binding: 3, resource: view(&half.fetches.view) },
-                wgpu::BindGroupEntry { binding: 4, resource: view(&half.guide.view) },
+                wgpu::BindGroupEntry { binding: 0, resource: view(&half.hit.view) },
+                wgpu::BindGroupEntry { binding: 1, resource: view(&half.fetches.view) },
+                wgpu::BindGroupEntry { binding: 2, resource: view(&half.guide.view) },
             ],
         });
-        SsrTargets { hit, fetches, pyramid, half, uniform_group, input_group, upsample_group }
+        SsrTargets { hit, fetches, pyramid, half, retrace_mask, uniform_group, input_group, upsample_group }
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
@@ -274,8 +295,15 @@ impl SsrPass {
     /// Records the pyramid (built only for Hi-Z, which alone reads it), the trace and, at half
     /// resolution, the upsample. Passes that have nothing to do are recorded empty when they
     /// carry timestamps, so that every pass is always timed. With SSR off the trace still
-    /// clears its outputs, so shading sees misses.
-    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>) {
+    /// clears its outputs, so shading sees misses. Full-resolution passes run only where
+    /// `water_depth` (the water surface pass's depth, of the targets' size) holds water.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &SsrTargets,
+        water_depth: &wgpu::TextureView,
+        timestamps: SsrTimestamps<'_>,
+    ) {
         if self.enabled && self.method == TraceMethod::HiZ {
             self.pyramid.record(encoder, &targets.pyramid, timestamps.pyramid);
         } else if let Some(timestamps) = timestamps.pyramid {
@@ -292,33 +320,55 @@ impl SsrPass {
             attachments.push(color_attachment(&targets.half.guide.view, clear));
         }
         let groups = [&targets.uniform_group, &targets.input_group];
-        let pipeline = self.pipelines.get(self.method).get(self.resolution);
-        fullscreen_pass(encoder, "SsrPass::trace", &attachments, Some((pipeline, &groups)), timestamps.trace);
+        let pipelines = self.pipelines.get(self.method);
+        let pipeline = pipelines.trace(self.resolution);
+        let depth = if half { None } else { Some(Depth::Test(water_depth)) };
+        fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, Some((pipeline, &groups)), timestamps.trace);
         if half {
+            let groups = [&targets.uniform_group, &targets.input_group, &targets.upsample_group];
             let attachments = [color_attachment(&targets.hit.view, clear), color_attachment(&targets.fetches.view, clear)];
-            let groups = [&targets.uniform_group, &targets.upsample_group];
-            fullscreen_pass(encoder, "SsrPass::upsample", &attachments, Some((&self.upsample, &groups)), timestamps.upsample);
-        } else if timestamps.upsample.is_some() {
-            // Nothing to upsample: a pass that only keeps the guide, for the timestamps.
-            let attachments = [color_attachment(&targets.half.guide.view, None)];
-            fullscreen_pass(encoder, "SsrPass::no_upsample", &attachments, None, timestamps.upsample);
+            let mask = Some(Depth::Clear(&targets.retrace_mask.view));
+            fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, Some((&pipelines.upsample, &groups)), timestamps.upsample);
+            let attachments = [color_attachment(&targets.hit.view, None), color_attachment(&targets.fetches.view, None)];
+            let mask = Some(Depth::Test(&targets.retrace_mask.view));
+            fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, Some((&pipelines.retrace, &groups)), timestamps.retrace);
+            return;
+        }
+        // Nothing to upsample: passes that only keep the guide, for the timestamps.
+        for (label, timestamps) in [("SsrPass::no_upsample", timestamps.upsample), ("SsrPass::no_retrace", timestamps.retrace)] {
+            if timestamps.is_some() {
+                let attachments = [color_attachment(&targets.half.guide.view, None)];
+                fullscreen_pass(encoder, label, &attachments, None, None, timestamps);
+            }
         }
     }
 }
 
-/// A render pass over `attachments` that draws the full-screen triangle with `draw`'s
-/// pipeline and bind groups (group 0 first), or draws nothing.
+/// The depth attachment of a full-screen pass.
+enum Depth<'a> {
+    /// Read only, for a [`Coverage::Depth`] pipeline.
+    Test(&'a wgpu::TextureView),
+    /// Cleared to the far plane and written, for a [`Coverage::WritesMask`] pipeline.
+    Clear(&'a wgpu::TextureView),
+}
+
+/// A render pass over `attachments` and `depth` that draws the full-screen triangle with
+/// `draw`'s pipeline and bind groups (group 0 first), or draws nothing.
 fn fullscreen_pass(
     encoder: &mut wgpu::CommandEncoder,
     label: &str,
     attachments: &[Option<wgpu::RenderPassColorAttachment<'_>>],
+    depth: Option<Depth<'_>>,
     draw: Option<(&wgpu::RenderPipeline, &[&wgpu::BindGroup])>,
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
         color_attachments: attachments,
-        depth_stencil_attachment: None,
+        depth_stencil_attachment: depth.and_then(|d| match d {
+            Depth::Test(view) => read_only_depth_attachment(view),
+            Depth::Clear(view) => depth_attachment(view, true),
+        }),
         timestamp_writes: timestamps,
         occlusion_query_set: None,
         multiview_mask: None,

@@ -159,8 +159,8 @@ impl WaterPass {
         let surface =
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
         self.surface.record(encoder, &bindings.surface_group, &surface, timestamps.surface);
-        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr);
-        self.shade.record(encoder, &bindings.shade_group, targets.color, targets.debug, timestamps.shade);
+        self.ssr.record(encoder, &bindings.ssr, targets.depth, timestamps.ssr);
+        self.shade.record(encoder, &bindings.shade_group, targets.color, targets.depth, targets.debug, timestamps.shade);
     }
 }
 

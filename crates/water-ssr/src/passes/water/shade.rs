@@ -2,8 +2,12 @@
 //! traced reflection and the sky (`docs/method.md`, "Shading").
 
 use crate::passes::{
-    color_attachment, fullscreen_pipeline, linear_sampler, opaque, sampler_entry, texture_entry, uniform_buffer, uniform_entry,
+    color_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry, texture_entry,
+    uniform_buffer, uniform_entry, Coverage,
 };
+
+/// Shading runs only where the surface pass drew water.
+const WATER: Coverage = Coverage::Depth;
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
 
@@ -85,8 +89,16 @@ impl WaterShadePass {
         });
         let debug_targets = [opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
         Self {
-            pipeline: fullscreen_pipeline(device, "WaterShadePass::pipeline", &layout, &module, "fs_main", &[opaque(output_format)]),
-            debug_pipeline: fullscreen_pipeline(device, "WaterShadePass::debug_pipeline", &layout, &module, "fs_debug", &debug_targets),
+            pipeline: fullscreen_pipeline(device, "WaterShadePass::pipeline", &layout, &module, "fs_main", &[opaque(output_format)], WATER),
+            debug_pipeline: fullscreen_pipeline(
+                device,
+                "WaterShadePass::debug_pipeline",
+                &layout,
+                &module,
+                "fs_debug",
+                &debug_targets,
+                WATER,
+            ),
             camera,
             light,
             water,
@@ -122,13 +134,14 @@ impl WaterShadePass {
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(water));
     }
 
-    /// Shades the water over `color` (loaded); with `debug`, also writes the reflection layer
-    /// and trace data (cleared to zero first).
+    /// Shades the water over `color` (loaded), where `water_depth` holds water; with
+    /// `debug`, also writes the reflection layer and trace data (cleared to zero first).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         group: &wgpu::BindGroup,
         color: &wgpu::TextureView,
+        water_depth: &wgpu::TextureView,
         debug: Option<(&wgpu::TextureView, &wgpu::TextureView)>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -140,7 +153,7 @@ impl WaterShadePass {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("WaterShadePass::pass"),
             color_attachments: &colors,
-            depth_stencil_attachment: None,
+            depth_stencil_attachment: read_only_depth_attachment(water_depth),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
