@@ -1,7 +1,7 @@
 //! Turning checked triangle data from either loader into one `water_ssr::Mesh`.
 
-use glam::Vec3;
-use water_ssr::{Mesh, Vertex};
+use glam::{Vec2, Vec3};
+use water_ssr::{BoatTexture, Mesh, MeshPart, Vertex};
 
 use crate::error::ModelErrorKind;
 use crate::Limits;
@@ -13,7 +13,7 @@ pub struct RawModel {
     pub mesh: Mesh,
     /// Parts that contributed triangles.
     pub parts: usize,
-    /// Textures baked.
+    /// Texture images decoded.
     pub textures: usize,
     /// Non-fatal problems.
     pub warnings: Vec<String>,
@@ -31,6 +31,15 @@ pub struct Part<'a> {
     pub colors: &'a [Vec3],
     /// Triangle list.
     pub indices: &'a [u32],
+    /// The base-colour texture and its coordinates per vertex (same length as `positions`,
+    /// already transformed), when the part is textured.
+    pub texture: Option<(&'a BoatTexture, &'a [Vec2])>,
+}
+
+impl Part<'_> {
+    fn uv(&self, vertex: usize) -> Vec2 {
+        self.texture.map_or(Vec2::ZERO, |(_, uvs)| uvs[vertex])
+    }
 }
 
 /// Refuses NaN or infinite positions and normals.
@@ -75,6 +84,15 @@ impl RawModel {
         if part.indices.len() < 3 {
             return Ok(());
         }
+        if let Some((_, uvs)) = part.texture {
+            if uvs.len() != part.positions.len() {
+                return Err(ModelErrorKind::Invalid {
+                    what: part.what.to_owned(),
+                    problem: format!("has {} texture coordinates for {} vertices", uvs.len(), part.positions.len()),
+                });
+            }
+        }
+        self.start_part(part.texture.map(|(t, _)| t));
         match part.normals {
             Some(normals) => self.append_smooth(part, normals),
             None => self.append_flat(part),
@@ -83,9 +101,29 @@ impl RawModel {
         Ok(())
     }
 
+    /// Starts a draw with `texture` at the end of the index list, unless the last one
+    /// already uses it. Textures are shared by image and wrap modes, so parts with the same
+    /// ones draw together.
+    fn start_part(&mut self, texture: Option<&BoatTexture>) {
+        let mesh = &mut self.mesh;
+        let index = texture.map(|t| {
+            let same = |known: &BoatTexture| std::sync::Arc::ptr_eq(&known.image, &t.image) && known.wrap == t.wrap;
+            mesh.textures.iter().position(same).unwrap_or_else(|| {
+                mesh.textures.push(t.clone());
+                mesh.textures.len() - 1
+            })
+        });
+        let current = mesh.parts.last().and_then(|p| p.texture);
+        if current != index {
+            mesh.parts.push(MeshPart { first_index: mesh.indices.len() as u32, texture: index });
+        }
+    }
+
     fn append_smooth(&mut self, part: &Part, normals: &[Vec3]) {
         let base = self.mesh.vertices.len() as u32;
-        self.mesh.vertices.extend(part.positions.iter().zip(normals).zip(part.colors).map(|((p, n), c)| vertex(*p, *n, *c)));
+        self.mesh
+            .vertices
+            .extend(part.positions.iter().zip(normals).zip(part.colors).enumerate().map(|(i, ((p, n), c))| vertex(*p, *n, *c, part.uv(i))));
         let whole = part.indices.len() / 3 * 3;
         self.mesh.indices.extend(part.indices[..whole].iter().map(|i| base + i));
     }
@@ -99,16 +137,18 @@ impl RawModel {
             let n = (pb - pa).cross(pc - pa);
             let base = self.mesh.vertices.len() as u32;
             for k in [a, b, c] {
-                self.mesh.vertices.push(vertex(part.positions[k], n, part.colors[k]));
+                self.mesh.vertices.push(vertex(part.positions[k], n, part.colors[k], part.uv(k)));
             }
             self.mesh.indices.extend([base, base + 1, base + 2]);
         }
     }
 }
 
-fn vertex(p: Vec3, n: Vec3, c: Vec3) -> Vertex {
+fn vertex(p: Vec3, n: Vec3, c: Vec3, uv: Vec2) -> Vertex {
     let color = if c.is_finite() { c.clamp(Vec3::ZERO, Vec3::ONE) } else { Vec3::splat(0.7) };
-    Vertex { position: p.to_array(), normal: n.try_normalize().unwrap_or(Vec3::Y).to_array(), color: color.to_array() }
+    // A non-finite coordinate would sample differently on the GPU and in the reference.
+    let uv = if uv.is_finite() { uv } else { Vec2::ZERO };
+    Vertex { position: p.to_array(), normal: n.try_normalize().unwrap_or(Vec3::Y).to_array(), color: color.to_array(), uv: uv.to_array() }
 }
 
 /// Triangle-list indices for `count` vertices (or `indices`) drawn in `mode`; `None` for
@@ -150,7 +190,7 @@ mod tests {
         let mut raw = RawModel::default();
         let positions = [Vec3::ZERO, Vec3::X, Vec3::Z, Vec3::Y];
         let colors = [Vec3::ONE; 4];
-        let part = Part { what: "t", positions: &positions, normals: None, colors: &colors, indices: &[0, 1, 2, 0, 1, 3] };
+        let part = Part { what: "t", positions: &positions, normals: None, colors: &colors, indices: &[0, 1, 2, 0, 1, 3], texture: None };
         raw.append(&part, &Limits::default()).unwrap();
         assert_eq!(raw.mesh.vertices.len(), 6);
         assert_eq!(raw.mesh.vertices[0].normal, [0.0, -1.0, 0.0]);
@@ -162,13 +202,13 @@ mod tests {
         let mut raw = RawModel::default();
         let colors = [Vec3::ONE; 3];
         let p = [Vec3::ZERO, Vec3::X, Vec3::new(f32::NAN, 0.0, 0.0)];
-        let part = Part { what: "t", positions: &p, normals: None, colors: &colors, indices: &[0, 1, 2] };
+        let part = Part { what: "t", positions: &p, normals: None, colors: &colors, indices: &[0, 1, 2], texture: None };
         assert!(matches!(raw.append(&part, &Limits::default()), Err(ModelErrorKind::NonFinite { vertex: 2, .. })));
         let p = [Vec3::ZERO, Vec3::X, Vec3::Z];
-        let part = Part { what: "t", positions: &p, normals: None, colors: &colors, indices: &[0, 1, 3] };
+        let part = Part { what: "t", positions: &p, normals: None, colors: &colors, indices: &[0, 1, 3], texture: None };
         assert!(matches!(raw.append(&part, &Limits::default()), Err(ModelErrorKind::IndexOutOfRange { index: 3, count: 3, .. })));
         let limits = Limits { max_triangles: 0, ..Limits::default() };
-        let part = Part { what: "t", positions: &p, normals: None, colors: &colors, indices: &[0, 1, 2] };
+        let part = Part { what: "t", positions: &p, normals: None, colors: &colors, indices: &[0, 1, 2], texture: None };
         assert!(matches!(raw.append(&part, &limits), Err(ModelErrorKind::TooLarge { what: "triangles", .. })));
     }
 }

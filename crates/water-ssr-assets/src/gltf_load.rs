@@ -6,22 +6,26 @@
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::{Mode, Semantic};
+use water_ssr::{BoatTexture, TextureImage, Wrap};
 
 use crate::accessor::{self, Expect};
 use crate::error::ModelErrorKind;
 use crate::geometry::{triangulate, Part, RawModel};
 use crate::read::{percent_decode, read_limited_as};
-use crate::texture::{self, Budget, Texture, Wrap};
+use crate::texture::{self, Budget};
 use crate::Limits;
 
 /// Deepest node hierarchy walked; deeper files are refused (real ones are far shallower).
 const MAX_DEPTH: usize = 256;
 /// Most node visits (instances included) walked.
 const MAX_NODE_VISITS: usize = 100_000;
+/// The glTF extensions implemented: a file may require these.
+const SUPPORTED_EXTENSIONS: [&str; 1] = ["KHR_texture_transform"];
 
 fn invalid(what: impl Into<String>, problem: impl Into<String>) -> ModelErrorKind {
     ModelErrorKind::Invalid { what: what.into(), problem: problem.into() }
@@ -32,7 +36,7 @@ pub fn load(bytes: &[u8], base: &Path, limits: &Limits) -> Result<RawModel, Mode
     let gltf::Gltf { document: doc, blob } = parse(bytes)?;
     let mut raw = RawModel::default();
     for ext in doc.extensions_used() {
-        if !doc.extensions_required().any(|r| r == ext) {
+        if !doc.extensions_required().any(|r| r == ext) && !SUPPORTED_EXTENSIONS.contains(&ext) {
             raw.warnings.push(format!("the optional glTF extension `{ext}` is ignored"));
         }
     }
@@ -70,7 +74,7 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, ModelErrorKind> {
         gltf::Error::Binary(e) => ModelErrorKind::Gltf(format!("the GLB container is broken or truncated: {e}")),
         e => ModelErrorKind::Gltf(one_line(&e.to_string())),
     })?;
-    if let Some(ext) = gltf.document.extensions_required().next() {
+    if let Some(ext) = gltf.document.extensions_required().find(|e| !SUPPORTED_EXTENSIONS.contains(e)) {
         return Err(ModelErrorKind::UnsupportedExtension(ext.to_owned()));
     }
     let json = gltf.document.into_json();
@@ -260,19 +264,19 @@ struct Images<'a> {
     base: &'a Path,
     limits: &'a Limits,
     budget: Budget,
-    cache: HashMap<usize, Texture>,
+    cache: HashMap<usize, Arc<TextureImage>>,
 }
 
 impl Images<'_> {
-    fn get(&mut self, index: usize) -> Result<&Texture, ModelErrorKind> {
+    fn get(&mut self, index: usize) -> Result<Arc<TextureImage>, ModelErrorKind> {
         if !self.cache.contains_key(&index) {
             let texture = self.decode(index)?;
             self.cache.insert(index, texture);
         }
-        Ok(&self.cache[&index])
+        Ok(self.cache[&index].clone())
     }
 
-    fn decode(&mut self, index: usize) -> Result<Texture, ModelErrorKind> {
+    fn decode(&mut self, index: usize) -> Result<Arc<TextureImage>, ModelErrorKind> {
         let json = &self.doc.as_json().images[index];
         let what = format!("image {index}");
         let bytes = match (&json.buffer_view, &json.uri) {
@@ -344,7 +348,8 @@ fn append_primitive(
     if prim.morph_targets().next().is_some() {
         raw.warnings.push(format!("{what} has morph targets; the base shape is drawn"));
     }
-    let colors = base_colors(prim, &what, n, buffers, images, &mut raw.warnings)?;
+    let colors = base_colors(prim, &what, n, buffers)?;
+    let texture = base_color_texture(prim, &what, n, buffers, images, &mut raw.warnings)?;
     crate::geometry::check_finite(&what, &positions, normals.as_deref())?;
     let positions: Vec<Vec3> = positions.iter().map(|&p| matrix.transform_point3(p)).collect();
     let normal_matrix = Mat3::from_mat4(matrix);
@@ -352,39 +357,74 @@ fn append_primitive(
         let m = normal_matrix.inverse().transpose();
         ns.iter().map(|&v| m * v).collect::<Vec<_>>()
     });
-    raw.append(&Part { what: &what, positions: &positions, normals: normals.as_deref(), colors: &colors, indices: &indices }, limits)
+    let texture = texture.as_ref().map(|(t, uvs)| (t, uvs.as_slice()));
+    raw.append(
+        &Part { what: &what, positions: &positions, normals: normals.as_deref(), colors: &colors, indices: &indices, texture },
+        limits,
+    )
 }
 
-/// Per-vertex albedo: base-colour factor × COLOR_0 × the base-colour texture sampled at the
-/// vertex (all linear light).
-fn base_colors(
-    prim: &gltf::Primitive,
-    what: &str,
-    n: usize,
-    buffers: &[Vec<u8>],
-    images: &mut Images,
-    warnings: &mut Vec<String>,
-) -> Result<Vec<Vec3>, ModelErrorKind> {
+/// Per-vertex albedo before the texture: base-colour factor × COLOR_0 (linear light).
+fn base_colors(prim: &gltf::Primitive, what: &str, n: usize, buffers: &[Vec<u8>]) -> Result<Vec<Vec3>, ModelErrorKind> {
     let pbr = prim.material().pbr_metallic_roughness();
     let factor = Vec3::from_slice(&pbr.base_color_factor()[..3]);
     let mut colors = vec![factor; n];
     if let Some(c) = attribute(prim, Semantic::Colors(0), what, buffers, &COLOR, n)? {
         colors.iter_mut().zip(c.values.chunks_exact(c.dims)).for_each(|(col, v)| *col *= Vec3::new(v[0], v[1], v[2]));
     }
-    let Some(info) = pbr.base_color_texture() else { return Ok(colors) };
-    let set = info.tex_coord();
+    Ok(colors)
+}
+
+/// The base-colour texture with its sampler's wrap modes, and each vertex's coordinate in
+/// it with `KHR_texture_transform` applied (an affine map, so transforming the vertices is
+/// the same as transforming every interpolated coordinate).
+fn base_color_texture(
+    prim: &gltf::Primitive,
+    what: &str,
+    n: usize,
+    buffers: &[Vec<u8>],
+    images: &mut Images,
+    warnings: &mut Vec<String>,
+) -> Result<Option<(BoatTexture, Vec<Vec2>)>, ModelErrorKind> {
+    let Some(info) = prim.material().pbr_metallic_roughness().base_color_texture() else { return Ok(None) };
+    let transform = info.texture_transform();
+    let set = transform.as_ref().and_then(|t| t.tex_coord()).unwrap_or(info.tex_coord());
     let Some(uv) = attribute(prim, Semantic::TexCoords(set), what, buffers, &UV, n)? else {
         warnings.push(format!("{what} has a base-colour texture but no TEXCOORD_{set}; the texture is ignored"));
-        return Ok(colors);
+        return Ok(None);
     };
+    let matrix = transform.map_or(glam::Affine2::IDENTITY, |t| uv_transform(t.offset(), t.rotation(), t.scale()));
+    let uvs = uv.values.chunks_exact(2).map(|v| matrix.transform_point2(Vec2::new(v[0], v[1]))).collect();
     let sampler = info.texture().sampler();
     let wrap = |m: gltf::texture::WrappingMode| match m {
         gltf::texture::WrappingMode::ClampToEdge => Wrap::Clamp,
         gltf::texture::WrappingMode::MirroredRepeat => Wrap::Mirror,
         gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
     };
-    let wraps = (wrap(sampler.wrap_s()), wrap(sampler.wrap_t()));
     let image = images.get(info.texture().source().index())?;
-    colors.iter_mut().zip(uv.values.chunks_exact(2)).for_each(|(col, v)| *col *= image.sample(Vec2::new(v[0], v[1]), wraps));
-    Ok(colors)
+    Ok(Some((BoatTexture { image, wrap: [wrap(sampler.wrap_s()), wrap(sampler.wrap_t())] }, uvs)))
+}
+
+/// `KHR_texture_transform`'s matrix: translation × rotation × scale, the rotation turning
+/// the coordinates counter-clockwise by `rotation` radians (the image clockwise) with v
+/// pointing down, as the extension's specification writes it.
+fn uv_transform(offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> glam::Affine2 {
+    let (sin, cos) = rotation.sin_cos();
+    let rotate = glam::Mat2::from_cols(Vec2::new(cos, -sin), Vec2::new(sin, cos));
+    glam::Affine2::from_mat2_translation(rotate * glam::Mat2::from_diagonal(Vec2::from(scale)), Vec2::from(offset))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texture_transform_follows_the_extension() {
+        // The specification's matrix, row by row: [cos sin ox; -sin cos oy] · diag(sx, sy).
+        let m = uv_transform([0.5, 0.25], std::f32::consts::FRAC_PI_2, [2.0, 3.0]);
+        let p = m.transform_point2(Vec2::new(1.0, 1.0));
+        // u' = cos·2·1 + sin·3·1 + 0.5 = 3.5; v' = -sin·2·1 + cos·3·1 + 0.25 = -1.75.
+        assert!((p - Vec2::new(3.5, -1.75)).abs().max_element() < 1e-5, "{p}");
+        assert_eq!(uv_transform([0.0; 2], 0.0, [1.0; 2]), glam::Affine2::IDENTITY);
+    }
 }

@@ -5,13 +5,15 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::io::{BufRead, Read};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
+use water_ssr::{BoatTexture, TextureImage, Wrap};
 
 use crate::error::ModelErrorKind;
 use crate::geometry::{Part, RawModel};
 use crate::read::read_limited_as;
-use crate::texture::{self, Budget, Texture, Wrap};
+use crate::texture::{self, Budget};
 use crate::Limits;
 
 /// Grey for faces without a material.
@@ -127,11 +129,11 @@ struct Textures<'a> {
     base: &'a Path,
     limits: &'a Limits,
     budget: Budget,
-    cache: HashMap<PathBuf, Option<Texture>>,
+    cache: HashMap<PathBuf, Option<Arc<TextureImage>>>,
 }
 
 impl Textures<'_> {
-    fn get(&mut self, material: &tobj::Material, warnings: &mut Vec<String>) -> Result<Option<&Texture>, ModelErrorKind> {
+    fn get(&mut self, material: &tobj::Material, warnings: &mut Vec<String>) -> Result<Option<Arc<TextureImage>>, ModelErrorKind> {
         let Some(name) = material.diffuse_texture.as_deref() else { return Ok(None) };
         let dir = self.dirs.get(&material.name).map_or(self.base, PathBuf::as_path);
         let path = dir.join(name);
@@ -147,7 +149,7 @@ impl Textures<'_> {
             };
             self.cache.insert(path.clone(), texture);
         }
-        Ok(self.cache[&path].as_ref())
+        Ok(self.cache[&path].clone())
     }
 }
 
@@ -171,16 +173,19 @@ fn append_model(
     if mesh.vertex_color.len() == mesh.positions.len() {
         colors.iter_mut().zip(triples(&mesh.vertex_color)).for_each(|(c, v)| *c *= v);
     }
+    let mut texture = None;
     if let Some(material) = material {
-        if let Some(texture) = textures.get(material, &mut raw.warnings)? {
+        if let Some(image) = textures.get(material, &mut raw.warnings)? {
             if mesh.texcoords.len() == 2 * n {
                 // OBJ's v runs up from the bottom of the image; the sampler's from the top.
-                let uv = mesh.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], 1.0 - t[1]));
-                colors.iter_mut().zip(uv).for_each(|(c, uv)| *c *= texture.sample(uv, (Wrap::Repeat, Wrap::Repeat)));
+                // MTL has no wrap modes: textures tile, as OBJ viewers draw them.
+                let uvs: Vec<Vec2> = mesh.texcoords.chunks_exact(2).map(|t| Vec2::new(t[0], 1.0 - t[1])).collect();
+                texture = Some((BoatTexture { image, wrap: [Wrap::Repeat; 2] }, uvs));
             } else {
                 raw.warnings.push(format!("{what} has a textured material but no texture coordinates; the texture is ignored"));
             }
         }
     }
-    raw.append(&Part { what, positions: &positions, normals: normals.as_deref(), colors: &colors, indices: &mesh.indices }, limits)
+    let texture = texture.as_ref().map(|(t, uvs)| (t, uvs.as_slice()));
+    raw.append(&Part { what, positions: &positions, normals: normals.as_deref(), colors: &colors, indices: &mesh.indices, texture }, limits)
 }

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use water_ssr::{Mesh, Vertex};
 use water_ssr_assets::{load_model, LoadedModel, ModelOptions, UpAxis, FIT_LENGTH};
 
@@ -104,24 +104,34 @@ fn normals_are_transformed_or_generated() {
     assert_eq!(with_color(&m.mesh, MAST).len(), 36);
 }
 
+/// The albedo the renderer draws at the keel and at the bow's sheer: the vertex colour times
+/// the hull's texture at the vertex's coordinate (the hull is the only textured part).
 fn hull_colors_at_keel_and_sheer(m: &LoadedModel) -> (Vec3, Vec3) {
+    let [texture] = m.mesh.textures.as_slice() else { panic!("one texture expected: {:?}", m.mesh.textures.len()) };
+    let albedo = |v: &Vertex| Vec3::from(v.color) * texture.sample(Vec2::from(v.uv));
     // The keel line is the lowest part of the hull; the texture's bottom rows are red there.
     let (lo, _) = m.mesh.bounds().unwrap();
     let keel = m.mesh.vertices.iter().find(|v| (v.position[1] - lo.y).abs() < 1e-4).unwrap();
     // The bow's sheer is the highest hull point; the texture's top rows are blue there.
     let hull = m.mesh.vertices.iter().filter(|v| ![CABIN, MAST, DECK].contains(&v.color));
     let bow = hull.max_by(|a, b| a.position[1].total_cmp(&b.position[1])).unwrap();
-    (Vec3::from(keel.color), Vec3::from(bow.color))
+    (albedo(keel), albedo(bow))
 }
 
 #[test]
-fn base_colour_texture_is_baked_into_vertex_colours() {
+fn base_colour_texture_is_sampled_through_the_vertex_coordinates() {
     let m = load("skiff.glb", &as_authored());
     let (keel, sheer) = hull_colors_at_keel_and_sheer(&m);
     assert!((keel - srgb(RED)).abs().max_element() < 1e-5, "keel {keel} vs red {}", srgb(RED));
     assert!((sheer - srgb(BLUE)).abs().max_element() < 1e-5, "sheer {sheer} vs blue {}", srgb(BLUE));
-    // The deck's base-colour factor, untextured.
+    // The texture is kept, not baked: the hull's vertices carry the (white) factor.
+    assert!(m.mesh.vertices.iter().any(|v| v.color == [1.0; 3]));
+    // The deck's base-colour factor, untextured: the hull is one textured draw, the rest
+    // untextured ones.
     assert!(m.mesh.vertices.iter().any(|v| v.color == DECK));
+    let draws = m.mesh.draws();
+    assert_eq!(draws.iter().filter(|d| d.texture == Some(0)).count(), 1, "{draws:?}");
+    assert_eq!(draws.last().unwrap().indices.end as usize, m.mesh.indices.len());
 }
 
 #[test]

@@ -1,7 +1,6 @@
 //! OBJ materials and textures as users meet them: a broken MTL file and a missing texture
 //! are warnings (the geometry still loads), a texture that is neither PNG nor JPEG is refused
-//! with the file named, and a JPEG texture decodes and is baked into the vertex colours like
-//! a PNG one. The files are written per test into Cargo's scratch folder; the images are
+//! with the file named, and a JPEG texture decodes and is sampled like a PNG one. The files are written per test into Cargo's scratch folder; the images are
 //! encoded here with the `image` crate, so no binary test data is checked in.
 
 use std::path::{Path, PathBuf};
@@ -41,6 +40,13 @@ fn load(path: &Path) -> LoadedModel {
 
 fn colors(model: &LoadedModel) -> Vec<[f32; 3]> {
     model.mesh.vertices.iter().map(|v| v.color).collect()
+}
+
+/// The albedo the renderer draws at each vertex: its colour times the texture of its part at
+/// its coordinate (the model is one object, so one part).
+fn albedos(model: &LoadedModel) -> Vec<[f32; 3]> {
+    let [texture] = model.mesh.textures.as_slice() else { panic!("one texture expected, got {}", model.mesh.textures.len()) };
+    model.mesh.vertices.iter().map(|v| (glam::Vec3::from(v.color) * texture.sample(glam::Vec2::from(v.uv))).to_array()).collect()
 }
 
 /// The model loaded with exactly one warning, which contains every one of `parts` (the
@@ -103,6 +109,7 @@ fn a_missing_texture_is_a_warning_and_the_material_colour_is_kept() {
         &[&format!("the texture {} of material `paint` does not exist", texture.display()), "the material's colour is used without it"],
     );
     assert_eq!(model.stats.textures, 0);
+    assert!(model.mesh.textures.is_empty() && model.mesh.parts.is_empty(), "drawn untextured");
     assert!(colors(&model).iter().all(|c| *c == [0.2, 0.4, 0.6]), "Kd without the texture: {:?}", colors(&model));
 }
 
@@ -144,7 +151,7 @@ fn a_texture_that_is_neither_png_nor_jpeg_is_refused_naming_it() {
 }
 
 #[test]
-fn a_jpeg_texture_decodes_and_is_baked_like_a_png() {
+fn a_jpeg_texture_decodes_and_is_sampled_like_a_png() {
     let rgb = [200, 120, 40];
     let mut baked = Vec::new();
     for (name, format) in [("paint.jpg", image::ImageFormat::Jpeg), ("paint.png", image::ImageFormat::Png)] {
@@ -154,7 +161,8 @@ fn a_jpeg_texture_decodes_and_is_baked_like_a_png() {
         let model = load(&write_obj(&dir, Some("paint.mtl")));
         assert!(model.warnings.is_empty(), "{name}: {:?}", model.warnings);
         assert_eq!(model.stats.textures, 1, "{name}: one texture decoded");
-        baked.push(colors(&model));
+        assert!(colors(&model).iter().all(|c| *c == [1.0; 3]), "{name}: Kd, not baked");
+        baked.push(albedos(&model));
     }
     // PNG is lossless: exactly the texture's colour (Kd 1). JPEG of a uniform image comes
     // back within a couple of sRGB levels: within the linear step of 3 levels at each channel.

@@ -3,11 +3,12 @@
 //! parry3d has its own glam (through glamx); points cross the boundary as plain arrays so
 //! that the rest of the crate only sees the workspace's glam.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 use parry3d::math::Vector as PVec;
 use parry3d::query::Ray;
 use parry3d::shape::{CompositeShapeRef, TriMesh, TriMeshBuilderError};
-use water_ssr::Mesh;
+use water_ssr::scene::MeshDraw;
+use water_ssr::{BoatTexture, Mesh};
 
 /// Building a [`Triangles`] failed.
 #[derive(Debug, thiserror::Error)]
@@ -116,12 +117,16 @@ pub fn barycentric(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
 }
 
 /// A [`Mesh`] placed in the world: positions, normals (transformed as the GPU does, with the
-/// inverse transpose) and colours per vertex, and its BVH.
+/// inverse transpose), colours and texture coordinates per vertex, its draws (which
+/// triangles use which texture) and its BVH.
 pub struct WorldMesh {
     /// The triangles and their BVH.
     pub triangles: Triangles,
     normals: Vec<Vec3>,
     colors: Vec<Vec3>,
+    uvs: Vec<Vec2>,
+    draws: Vec<MeshDraw>,
+    textures: Vec<BoatTexture>,
 }
 
 /// Position, shading normal and albedo at a point of a [`WorldMesh`].
@@ -133,7 +138,9 @@ pub struct SurfacePoint {
     pub position: Vec3,
     /// Interpolated normal, world space, not normalised (as the GPU interpolates it).
     pub normal: Vec3,
-    /// Interpolated albedo, linear RGB.
+    /// Albedo, linear RGB: the interpolated vertex colour times the part's base-colour
+    /// texture at the interpolated coordinate (bilinear at the base level: the GPU's
+    /// trilinear lookup agrees where the texture is not minified).
     pub albedo: Vec3,
 }
 
@@ -147,7 +154,17 @@ impl WorldMesh {
             triangles,
             normals: mesh.vertices.iter().map(|v| normal_model.transform_vector3(Vec3::from(v.normal))).collect(),
             colors: mesh.vertices.iter().map(|v| Vec3::from(v.color)).collect(),
+            uvs: mesh.vertices.iter().map(|v| Vec2::from(v.uv)).collect(),
+            draws: mesh.draws(),
+            textures: mesh.textures.clone(),
         }))
+    }
+
+    /// The texture of triangle `triangle`: that of the draw holding its first index.
+    fn texture(&self, triangle: u32) -> Option<&BoatTexture> {
+        let first = 3 * triangle;
+        let draw = self.draws.partition_point(|d| d.indices.end <= first);
+        self.draws.get(draw).and_then(|d| d.texture).map(|t| &self.textures[t])
     }
 
     /// The closest surface point along the ray, `t` in `[0, max_t)`.
@@ -156,7 +173,9 @@ impl WorldMesh {
         let idx = self.triangles.triangle(hit.triangle).map(|i| i as usize);
         let b = hit.barycentric;
         let lerp = |v: &[Vec3]| v[idx[0]] * b.x + v[idx[1]] * b.y + v[idx[2]] * b.z;
-        Some(SurfacePoint { t: hit.t, position: origin + dir * hit.t, normal: lerp(&self.normals), albedo: lerp(&self.colors) })
+        let uv = self.uvs[idx[0]] * b.x + self.uvs[idx[1]] * b.y + self.uvs[idx[2]] * b.z;
+        let texel = self.texture(hit.triangle).map_or(Vec3::ONE, |t| t.sample(uv));
+        Some(SurfacePoint { t: hit.t, position: origin + dir * hit.t, normal: lerp(&self.normals), albedo: lerp(&self.colors) * texel })
     }
 }
 
@@ -173,6 +192,31 @@ mod tests {
         assert!(tri.cast(Vec3::new(0.25, 0.5, 2.0), -Vec3::Z, 1.5).is_none(), "max_t must bound the hit");
         assert!(tri.cast(Vec3::new(0.8, 0.8, 2.0), -Vec3::Z, f32::MAX).is_none());
         assert!(tri.cast(Vec3::new(0.25, 0.5, -2.0), Vec3::Z, f32::MAX).is_some(), "triangles are two-sided");
+    }
+
+    #[test]
+    fn the_hit_samples_its_parts_texture_at_the_interpolated_coordinate() {
+        use std::sync::Arc;
+        use water_ssr::{MeshPart, TextureImage, Vertex, Wrap};
+        // Two triangles side by side (x in [0, 1] and [2, 3]); the second is textured with a
+        // 2 x 1 image, black on the left half and white on the right, u running along x.
+        let vertex = |x: f32, y: f32, u: f32| Vertex { position: [x, y, 0.0], normal: [0.0, 0.0, 1.0], color: [0.5; 3], uv: [u, 0.5] };
+        let vertices = vec![vertex(0.0, 0.0, 0.0), vertex(1.0, 0.0, 1.0), vertex(0.0, 1.0, 0.0)];
+        let vertices =
+            [vertices.clone(), vertices.iter().map(|v| Vertex { position: [v.position[0] + 2.0, v.position[1], 0.0], ..*v }).collect()]
+                .concat();
+        let image = TextureImage::new(2, 1, vec![[0, 0, 0, 255], [255, 255, 255, 255]]).unwrap();
+        let mesh = Mesh {
+            vertices,
+            indices: vec![0, 1, 2, 3, 4, 5],
+            textures: vec![BoatTexture { image: Arc::new(image), wrap: [Wrap::Clamp; 2] }],
+            parts: vec![MeshPart { first_index: 3, texture: Some(0) }],
+        };
+        let world = WorldMesh::new("boat", &mesh, Mat4::IDENTITY).unwrap().unwrap();
+        let albedo = |x: f32| world.cast(Vec3::new(x, 0.1, 1.0), -Vec3::Z, f32::MAX).unwrap().albedo;
+        assert_eq!(albedo(0.8), Vec3::splat(0.5), "untextured: the vertex colour");
+        assert_eq!(albedo(2.1), Vec3::ZERO, "u = 0.1: the black texel");
+        assert_eq!(albedo(2.8), Vec3::splat(0.5), "u = 0.8: the white texel times the vertex colour");
     }
 
     #[test]

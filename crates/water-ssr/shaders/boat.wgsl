@@ -3,6 +3,8 @@
 // Blinn-Phong (report, "Background": I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient,
 // two-sided because the open hull is seen from both sides. `vs_clip` draws the hull's
 // opening into the water-clip depth so that no water is drawn inside the boat.
+// Albedo is the vertex colour (glTF's base-colour factor x COLOR_0, baked at load) times the
+// part's base-colour texture (group 1; a white texel for untextured parts).
 // Needs common.wgsl.
 
 struct Boat {
@@ -19,11 +21,15 @@ struct Boat {
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> light: Light;
 @group(0) @binding(2) var<uniform> boat: Boat;
+// The part being drawn: sRGB texture with mips, sampled trilinearly with the part's wrap modes.
+@group(1) @binding(0) var base_color_texture: texture_2d<f32>;
+@group(1) @binding(1) var base_color_sampler: sampler;
 
 struct VertexInput {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec3<f32>,
+    @location(3) uv: vec2<f32>,
 };
 
 struct VertexOutput {
@@ -31,6 +37,7 @@ struct VertexOutput {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec3<f32>,
+    @location(3) uv: vec2<f32>,
 };
 
 @vertex
@@ -41,6 +48,7 @@ fn vs_main(in: VertexInput) -> VertexOutput {
     out.world = world.xyz;
     out.normal = (boat.normal_model * vec4<f32>(in.normal, 0.0)).xyz;
     out.color = in.color;
+    out.uv = in.uv;
     return out;
 }
 
@@ -52,6 +60,8 @@ fn facing_normal(in: VertexOutput) -> vec3<f32> {
 }
 
 fn lit(in: VertexOutput) -> vec4<f32> {
+    // Sampled before the discard below: implicit-derivative sampling needs uniform control flow.
+    let albedo = in.color * textureSample(base_color_texture, base_color_sampler, in.uv).rgb;
     // A mirror image shows only what lies above the mirror: the part under water has no
     // reflection.
     if boat.material.z > 0.5 && in.world.y < boat.material.w {
@@ -62,7 +72,7 @@ fn lit(in: VertexOutput) -> vec4<f32> {
     let l = light.sun_dir.xyz;
     let h = normalize(l + v);
     let n_dot_l = dot(n, l);
-    let diffuse = in.color * (light.ambient.rgb + light.sun_color.rgb * max(n_dot_l, 0.0));
+    let diffuse = albedo * (light.ambient.rgb + light.sun_color.rgb * max(n_dot_l, 0.0));
     var specular = vec3<f32>(0.0);
     if n_dot_l > 0.0 {
         specular = light.sun_color.rgb * boat.material.x * pow(max(dot(n, h), 0.0), boat.material.y);

@@ -72,7 +72,7 @@ pub use context::GpuContext;
 pub use error::{ContextError, ReadbackError, RendererError, SettingsError, SizeError};
 pub use offscreen::{Offscreen, OFFSCREEN_FORMAT};
 pub use renderer::{FrameInput, FramePass, Renderer, RendererConfig, PASS_NAMES};
-pub use scene::{Mesh, Scene, Vertex};
+pub use scene::{BoatTexture, Mesh, MeshPart, Scene, TextureImage, Vertex, Wrap};
 pub use settings::{
     HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind, WaterSettings, Wave, MAX_WAVES,
 };

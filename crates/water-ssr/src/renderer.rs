@@ -127,7 +127,7 @@ impl Renderer {
         }
         let (device, queue) = (ctx.device.clone(), ctx.queue.clone());
         let targets = SceneTargets::new(&device, config.size, config.debug_outputs)?;
-        let boat = BoatPass::new(&device, &scene.boat, &scene.water_clip, config.output_format);
+        let boat = BoatPass::new(&device, &queue, &scene.boat, &scene.water_clip, config.output_format);
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
         let water = WaterPass::new(&device, &queue, config.output_format);
         let water_bindings = bind_water(&device, &water, &targets, &sky);

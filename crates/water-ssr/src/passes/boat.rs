@@ -1,17 +1,24 @@
 //! The boat: drawn into the offscreen scene target with its normals, as the water-clip cap,
-//! and over the water into the final image (`docs/method.md`, "Passes").
+//! and over the water into the final image (`docs/method.md`, "Passes"). Each textured part
+//! is one draw with its texture's bind group; untextured parts share a 1 x 1 white texture,
+//! so the built-in boat stays one draw.
 
 use wgpu::util::DeviceExt;
 
-use super::{color_attachment, depth_attachment, depth_state, opaque, uniform_buffer, uniform_entry};
-use crate::scene::{Mesh, Vertex};
+use super::{color_attachment, depth_attachment, depth_state, opaque, sampler_entry, texture_entry, uniform_buffer, uniform_entry};
+use crate::scene::{BoatTexture, Mesh, MeshDraw, TextureImage, Vertex, Wrap};
 use crate::targets::{NORMAL_FORMAT, SCENE_COLOR_FORMAT};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
+
+/// What base-colour textures are stored as: the shader reads linear values, the hardware
+/// decodes sRGB before it filters, as the reference does.
+const TEXTURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     count: u32,
+    draws: Vec<MeshDraw>,
 }
 
 impl GpuMesh {
@@ -26,13 +33,111 @@ impl GpuMesh {
             vertices: init("vertices", bytemuck::cast_slice(&mesh.vertices), wgpu::BufferUsages::VERTEX),
             indices: init("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
             count: mesh.indices.len() as u32,
+            draws: mesh.draws(),
         })
     }
 
+    /// Every triangle in one draw, with whatever textures are bound (the depth-only cap).
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.bind(pass);
+        pass.draw_indexed(0..self.count, 0, 0..1);
+    }
+
+    /// One draw per part, each with its texture's bind group (group 1).
+    fn draw_textured(&self, pass: &mut wgpu::RenderPass<'_>, textures: &BoatTextures) {
+        self.bind(pass);
+        for draw in &self.draws {
+            pass.set_bind_group(1, textures.group(draw.texture), &[]);
+            pass.draw_indexed(draw.indices.clone(), 0, 0..1);
+        }
+    }
+
+    fn bind(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.count, 0, 0..1);
+    }
+}
+
+fn address_mode(wrap: Wrap) -> wgpu::AddressMode {
+    match wrap {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
+    }
+}
+
+/// The mesh's base-colour textures on the GPU, one bind group each (texture and sampler),
+/// and the white one for untextured parts.
+struct BoatTextures {
+    white: wgpu::BindGroup,
+    textures: Vec<wgpu::BindGroup>,
+}
+
+impl BoatTextures {
+    fn new(device: &wgpu::Device, queue: &wgpu::Queue, layout: &wgpu::BindGroupLayout, textures: &[BoatTexture]) -> Self {
+        let white = BoatTexture { image: TextureImage::white().into(), wrap: [Wrap::Clamp; 2] };
+        Self {
+            white: Self::upload(device, queue, layout, &white, "BoatPass::white_texture"),
+            textures: textures
+                .iter()
+                .enumerate()
+                .map(|(i, t)| Self::upload(device, queue, layout, t, &format!("BoatPass::textures[{i}]")))
+                .collect(),
+        }
+    }
+
+    /// The bind group of texture `index` of the mesh; the white one for `None`.
+    fn group(&self, index: Option<usize>) -> &wgpu::BindGroup {
+        index.and_then(|i| self.textures.get(i)).unwrap_or(&self.white)
+    }
+
+    /// Uploads `texture`'s mip chain (generated on the CPU), dropping the top levels that
+    /// exceed the device's largest 2D texture (the loaders' pixel limits allow a 16384 x 1024
+    /// image, over the 8192 that WebGPU guarantees), and makes its sampler and bind group.
+    fn upload(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layout: &wgpu::BindGroupLayout,
+        texture: &BoatTexture,
+        label: &str,
+    ) -> wgpu::BindGroup {
+        let max = device.limits().max_texture_dimension_2d;
+        let levels: Vec<TextureImage> = texture.image.mip_chain().into_iter().skip_while(|l| l.width() > max || l.height() > max).collect();
+        let base = &levels[0];
+        let data: Vec<u8> = levels.iter().flat_map(|l| l.texels().iter().flatten().copied()).collect();
+        let gpu = device.create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width: base.width(), height: base.height(), depth_or_array_layers: 1 },
+                mip_level_count: levels.len() as u32,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: TEXTURE_FORMAT,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::MipMajor,
+            &data,
+        );
+        let view = gpu.create_view(&wgpu::TextureViewDescriptor { label: Some(&format!("{label}::view")), ..Default::default() });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some(&format!("{label}::sampler")),
+            address_mode_u: address_mode(texture.wrap[0]),
+            address_mode_v: address_mode(texture.wrap[1]),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&format!("{label}::bind_group")),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&sampler) },
+            ],
+        })
     }
 }
 
@@ -47,13 +152,16 @@ pub struct BoatPass {
     clip_pipeline: wgpu::RenderPipeline,
     mesh: Option<GpuMesh>,
     clip: Option<GpuMesh>,
+    textures: BoatTextures,
 }
 
-const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2];
 
 impl BoatPass {
-    /// Pipelines for the scene target and for `output_format`, and buffers for the meshes.
-    pub fn new(device: &wgpu::Device, mesh: &Mesh, clip: &Mesh, output_format: wgpu::TextureFormat) -> Self {
+    /// Pipelines for the scene target and for `output_format`, buffers for the meshes and
+    /// the boat's textures (uploaded through `queue`).
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, mesh: &Mesh, clip: &Mesh, output_format: wgpu::TextureFormat) -> Self {
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("BoatPass::bind_group_layout"),
@@ -75,8 +183,21 @@ impl BoatPass {
             label: Some("BoatPass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::boat_module().into()),
         });
+        let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("BoatPass::texture_layout"),
+            entries: &[
+                texture_entry(0, wgpu::TextureSampleType::Float { filterable: true }, wgpu::TextureViewDimension::D2),
+                sampler_entry(1),
+            ],
+        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("BoatPass::pipeline_layout"),
+            bind_group_layouts: &[Some(&layout), Some(&texture_layout)],
+            immediate_size: 0,
+        });
+        // The depth-only cap reads no texture: its layout has no group 1 to bind.
+        let clip_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("BoatPass::clip_layout"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
@@ -86,7 +207,7 @@ impl BoatPass {
             let (vs, stride_attrs) = if color { ("vs_main", &VERTEX_ATTRIBUTES[..]) } else { ("vs_clip", &VERTEX_ATTRIBUTES[..1]) };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
-                layout: Some(&pipeline_layout),
+                layout: Some(if color { &pipeline_layout } else { &clip_layout }),
                 vertex: wgpu::VertexState {
                     module: &module,
                     entry_point: Some(vs),
@@ -116,6 +237,7 @@ impl BoatPass {
             clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
             mesh: GpuMesh::new(device, mesh, "BoatPass::mesh"),
             clip: GpuMesh::new(device, clip, "BoatPass::clip"),
+            textures: BoatTextures::new(device, queue, &texture_layout, &mesh.textures),
             camera,
             light,
             boat,
@@ -205,7 +327,11 @@ impl BoatPass {
         if let Some(mesh) = mesh {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
-            mesh.draw(&mut pass);
+            if colors.is_empty() {
+                mesh.draw(&mut pass);
+            } else {
+                mesh.draw_textured(&mut pass, &self.textures);
+            }
         }
     }
 }

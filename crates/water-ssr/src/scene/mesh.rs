@@ -1,7 +1,12 @@
-//! Triangle meshes with per-vertex normals and colours, and a small builder.
+//! Triangle meshes with per-vertex normals, colours and texture coordinates, optionally
+//! textured part by part, and a small builder.
+
+use std::ops::Range;
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
+
+use super::texture::BoatTexture;
 
 /// One mesh vertex as the GPU reads it (`boat.wgsl`, `VertexInput`).
 #[repr(C)]
@@ -11,23 +16,74 @@ pub struct Vertex {
     pub position: [f32; 3],
     /// Object-space unit normal. Lighting is two-sided, so its sign does not matter.
     pub normal: [f32; 3],
-    /// Albedo, linear RGB.
+    /// Albedo, linear RGB; multiplied by the part's base-colour texture, if it has one.
     pub color: [f32; 3],
+    /// Base-colour texture coordinate, origin at the image's top left (glTF's convention).
+    /// Unused (any value) on untextured parts.
+    pub uv: [f32; 2],
 }
 
-/// An indexed triangle list.
+/// Where a textured part of a [`Mesh`] starts: the indices from `first_index` up to the
+/// next part's `first_index` (or the end) use `texture`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MeshPart {
+    /// First index (a multiple of 3) of the part in [`Mesh::indices`].
+    pub first_index: u32,
+    /// Index into [`Mesh::textures`]; `None` (or an index past the end) for untextured.
+    pub texture: Option<usize>,
+}
+
+/// One draw of a mesh: a range of its indices and the texture they use.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MeshDraw {
+    /// Indices drawn, a whole number of triangles.
+    pub indices: Range<u32>,
+    /// Index into [`Mesh::textures`], checked to be in range; `None` for untextured.
+    pub texture: Option<usize>,
+}
+
+/// An indexed triangle list, untextured unless `parts` says otherwise.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
     /// Vertices.
     pub vertices: Vec<Vertex>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// Base-colour textures, referred to by `parts`.
+    pub textures: Vec<BoatTexture>,
+    /// Where the texture changes along `indices`, in order; indices before the first part
+    /// are untextured. Empty: the whole mesh is untextured (the built-in boat).
+    pub parts: Vec<MeshPart>,
 }
 
 impl Mesh {
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
+    }
+
+    /// The draws that cover every triangle once, in index order: each part's range (its
+    /// start rounded down to a whole triangle, and never before the previous part's start,
+    /// so that parts out of order or past the end cannot overlap or overrun), with empty
+    /// ranges dropped and neighbours of the same texture merged.
+    pub fn draws(&self) -> Vec<MeshDraw> {
+        let end = (self.indices.len() / 3 * 3) as u32;
+        let mut draws: Vec<MeshDraw> = Vec::new();
+        let mut start = 0;
+        let mut texture = None;
+        let starts = self.parts.iter().map(|p| (p.first_index, p.texture)).chain([(end, None)]);
+        for (first, next_texture) in starts {
+            let first = (first / 3 * 3).clamp(start, end);
+            if first > start {
+                match draws.last_mut() {
+                    Some(last) if last.texture == texture => last.indices.end = first,
+                    _ => draws.push(MeshDraw { indices: start..first, texture }),
+                }
+            }
+            start = first;
+            texture = next_texture.filter(|&t| t < self.textures.len());
+        }
+        draws
     }
 
     /// Axis-aligned bounds `(min, max)`; `None` for an empty mesh.
@@ -61,6 +117,7 @@ impl Mesh {
             position: p.to_array(),
             normal: n.try_normalize().unwrap_or(Vec3::Y).to_array(),
             color,
+            uv: [0.0; 2],
         }));
         self.indices.extend(indices);
     }
@@ -70,7 +127,7 @@ impl Mesh {
         let n = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Y).to_array();
         let base = self.vertices.len() as u32;
         for p in [a, b, c] {
-            self.vertices.push(Vertex { position: p.to_array(), normal: n, color });
+            self.vertices.push(Vertex { position: p.to_array(), normal: n, color, uv: [0.0; 2] });
         }
         self.indices.extend([base, base + 1, base + 2]);
     }
@@ -99,5 +156,27 @@ impl Mesh {
         self.quad(p(f, f, f), p(f, f, t), p(f, t, t), p(f, t, f), color);
         self.quad(p(f, t, t), p(t, t, t), p(t, t, f), p(f, t, f), color);
         self.quad(p(f, f, f), p(t, f, f), p(t, f, t), p(f, f, t), color);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::scene::texture::TextureImage;
+
+    #[test]
+    fn parts_become_draws_that_cover_every_triangle_once() {
+        let mut mesh = Mesh::default();
+        mesh.cuboid(Vec3::ZERO, Vec3::ONE, [1.0; 3]);
+        let n = mesh.indices.len() as u32;
+        assert_eq!(mesh.draws(), [MeshDraw { indices: 0..n, texture: None }], "untextured: one draw");
+        mesh.textures.push(BoatTexture { image: Arc::new(TextureImage::white()), wrap: Default::default() });
+        let part = |first_index, texture| MeshPart { first_index, texture };
+        // Out of order, unaligned, past the end, a missing texture, a repeated texture.
+        mesh.parts = vec![part(6, Some(0)), part(13, Some(0)), part(3, None), part(24, Some(7)), part(30, Some(0)), part(999, None)];
+        let draw = |indices: Range<u32>, texture| MeshDraw { indices, texture };
+        assert_eq!(mesh.draws(), [draw(0..6, None), draw(6..12, Some(0)), draw(12..30, None), draw(30..n, Some(0))]);
     }
 }

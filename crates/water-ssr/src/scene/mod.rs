@@ -3,6 +3,7 @@
 
 pub mod boat;
 pub mod mesh;
+pub mod texture;
 pub mod water_grid;
 pub mod water_mesh;
 
@@ -11,11 +12,13 @@ use glam::{Mat4, Quat, Vec2, Vec3};
 use crate::error::SettingsError;
 use crate::settings::{SkySettings, SunSettings, WaterSettings};
 use crate::waves;
-pub use mesh::{Mesh, Vertex};
+pub use mesh::{Mesh, MeshDraw, MeshPart, Vertex};
+pub use texture::{BoatTexture, TextureImage, Wrap};
 pub use water_grid::{water_grid, WaterGrid};
 pub use water_mesh::{GridShape, MeshVertex, MeshView, WaterMesh};
 
-/// Blinn-Phong constants shared by every boat surface (albedo comes per vertex).
+/// Blinn-Phong constants shared by every boat surface (albedo comes per vertex, times the
+/// part's base-colour texture).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoatMaterial {
     /// Specular coefficient k_S, in [0, 10].
