@@ -1,11 +1,14 @@
 //! Good models (tests/data/models, made by tests/data/generate.py): the same skiff as GLB,
 //! as .gltf with an external buffer and image, and as .gltf with data URIs; the same hull as
-//! a Z-up centimetre OBJ with an MTL, and without its MTL.
+//! a Z-up centimetre OBJ with an MTL, and without its MTL. Also the checker boat
+//! (tests/checker), written per run.
+
+mod checker;
 
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
-use water_ssr::{Mesh, Vertex};
+use water_ssr::{Mesh, Vertex, Wrap};
 use water_ssr_assets::{load_model, LoadedModel, ModelOptions, UpAxis, FIT_LENGTH};
 
 fn models() -> PathBuf {
@@ -199,4 +202,34 @@ fn a_loaded_model_replaces_the_boat_and_its_clip() {
     assert!(scene.water_clip.vertices.is_empty());
     assert_eq!(scene.float_points.len(), 5);
     scene.validate().unwrap();
+}
+
+#[test]
+fn the_checker_boat_keeps_its_texture_transform_wrap_modes_and_factor() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("models_checker");
+    // KHR_texture_transform is required by the file, and accepted.
+    let m = load_model(&checker::write_checker_boat(&dir, true), &ModelOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(m.warnings.is_empty(), "a used and supported extension is not `ignored`: {:?}", m.warnings);
+    assert_eq!((m.stats.parts, m.stats.textures), (2, 1));
+    let [texture] = m.mesh.textures.as_slice() else { panic!("one texture: {}", m.mesh.textures.len()) };
+    assert_eq!(texture.wrap, [Wrap::Repeat, Wrap::Clamp], "the sampler's wrapS and wrapT");
+    assert_eq!((texture.image.width(), texture.image.height()), (8, 8));
+    // The sides' coordinates are scaled by the transform: u runs 0..2, v 0..1.
+    let sides: Vec<&Vertex> = m.mesh.vertices.iter().filter(|v| v.color == checker::SIDE_FACTOR).collect();
+    assert_eq!(sides.len(), 8, "two textured quads");
+    let (u_max, v_max) = sides.iter().fold((0.0f32, 0.0f32), |(u, v), s| (u.max(s.uv[0]), v.max(s.uv[1])));
+    assert_eq!((u_max, v_max), (2.0, 1.0));
+    // Sides first, textured; the rest untextured with its factor.
+    let draws = m.mesh.draws();
+    assert_eq!(draws.iter().map(|d| d.texture).collect::<Vec<_>>(), [Some(0), None], "{draws:?}");
+    assert_eq!(draws[0].indices, 0..12);
+    assert!(m.mesh.vertices.iter().filter(|v| v.uv == [0.0; 2]).any(|v| v.color == checker::HULL_FACTOR));
+    // The squares' centres: u' = 2u repeats, so u' = 0.25 and 1.25 are orange, 0.75 teal.
+    for (u, want) in [(0.25, checker::ORANGE), (1.25, checker::ORANGE), (0.75, checker::TEAL), (1.75, checker::TEAL)] {
+        let got = texture.sample(Vec2::new(u, 0.25));
+        assert!((got - srgb(want)).abs().max_element() < 1e-6, "u' = {u}: {got} vs {}", srgb(want));
+    }
+    // Without the extension required (only used), the same model loads.
+    let optional = load_model(&checker::write_checker_boat(&dir.join("optional"), false), &ModelOptions::default()).unwrap();
+    assert_eq!(optional.mesh, m.mesh);
 }
