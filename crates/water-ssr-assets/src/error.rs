@@ -43,7 +43,7 @@ pub enum ModelErrorKind {
     #[error("not a valid glTF 2.0 file: {0}")]
     Gltf(String),
     /// The file requires a glTF extension this loader does not implement.
-    #[error("requires the glTF extension `{0}`, which is not supported (no required extension is; re-export without it, e.g. without Draco or meshopt compression)")]
+    #[error("requires the glTF extension `{0}`, which is not supported (of the required extensions only KHR_texture_transform is; re-export without it, e.g. without Draco or meshopt compression)")]
     UnsupportedExtension(String),
     /// An OBJ file could not be parsed.
     #[error("not a valid OBJ file: line {line}: {message}")]

@@ -18,16 +18,28 @@
 //! ```
 //!
 //! ## Limitations
-//! - The renderer has no texture sampling on the boat: a base-colour texture is **baked into
-//!   the vertex colours**, sampled (bilinear, with the sampler's wrap modes) at each vertex's
-//!   texture coordinate. Detail finer than the mesh's vertex spacing is lost; a coarse mesh
-//!   with a detailed texture shows only its average colours.
-//! - Materials keep only the base colour (glTF `baseColorFactor` × texture × `COLOR_0`, OBJ
-//!   `Kd` × `map_Kd`); metallic-roughness, normal maps, emission and transparency are ignored.
-//!   The boat's Blinn-Phong constants come from the scene (`[boat]` in a scene file).
+//! - Materials keep only the base colour: glTF `baseColorFactor` × `COLOR_0` (baked into the
+//!   vertex colours) × `baseColorTexture`, OBJ `Kd` × vertex colour × `map_Kd`. The texture
+//!   is kept as a texture ([`water_ssr::Mesh::textures`], one part per primitive or object)
+//!   and sampled per fragment by the boat pass: trilinear, with mipmaps made on the CPU, and
+//!   the glTF sampler's wrap modes (OBJ textures repeat). The sampler's filter modes are
+//!   ignored (always trilinear), and so are alpha (the boat is opaque) and texture sets other
+//!   than the base colour's. `KHR_texture_transform` on the base-colour texture is applied to
+//!   the vertices' coordinates (exact: the transform is affine). Metallic-roughness, normal
+//!   maps, emission and transparency are ignored. The boat's Blinn-Phong constants come from
+//!   the scene (`[boat]` in a scene file).
+//! - The reference tracer samples the texture bilinearly at the base level, where the GPU
+//!   picks a mip level: the two agree where the texture is magnified or near its own
+//!   resolution on screen; a strongly minified texture shows its mip average on the GPU and
+//!   the aliased base level in the reference.
+//! - A missing OBJ texture file is warned about once and its parts are drawn with `Kd` alone;
+//!   an image that cannot be decoded, a missing glTF image and an image over the [`Limits`]
+//!   are refused, naming the image. A textured part without texture coordinates is drawn
+//!   untextured, with a warning.
 //! - Skins, morph targets and animations are ignored (the bind pose is drawn). Point and
-//!   line primitives are skipped with a warning. Required glTF extensions are refused (Draco,
-//!   meshopt, quantization, texture transforms...): none is supported.
+//!   line primitives are skipped with a warning. Of the glTF extensions a file may require,
+//!   only `KHR_texture_transform` is supported; the others are refused (Draco, meshopt,
+//!   quantization...).
 //! - A loaded model has no water clip (see [`water_ssr::Scene::water_clip`]): an open hull
 //!   shows water inside it. Close the hull's top in the model to avoid that.
 //! - Sizes are bounded by [`Limits`], checked from the file's headers before the data are
@@ -104,7 +116,7 @@ pub struct ModelStats {
     pub vertices: usize,
     /// glTF primitive instances or OBJ objects that contributed triangles.
     pub parts: usize,
-    /// Base-colour textures baked into vertex colours.
+    /// Base-colour texture images decoded (each drawn as a texture).
     pub textures: usize,
 }
 

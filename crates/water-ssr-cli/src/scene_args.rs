@@ -102,7 +102,7 @@ impl SceneArgs {
         }
         let s = model.stats;
         eprintln!(
-            "model {}: {} triangles, {} vertices, {} part(s), {} texture(s) baked into vertex colours",
+            "model {}: {} triangles, {} vertices, {} part(s), {} base-colour texture(s)",
             path.display(),
             s.triangles,
             s.vertices,

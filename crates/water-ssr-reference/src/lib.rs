@@ -5,7 +5,9 @@
 //! with the GPU's own shading functions, and the metrics that judge a GPU frame against it.
 //!
 //! - [`render`] traces one ray through each pixel centre, where the GPU rasterises. The
-//!   first surface is the boat (shaded with [`water_ssr::scene::shade_boat`] from the camera)
+//!   first surface is the boat (its albedo the vertex colour times its part's base-colour
+//!   texture, sampled bilinearly at the base level at the interpolated texture coordinate;
+//!   shaded with [`water_ssr::scene::shade_boat`] from the camera)
 //!   or the water; water behind the water-clip cap is skipped, as the GPU discards it. The
 //!   water is the GPU's displaced grid, triangle for triangle ([`water`]). At a water point
 //!   the reflected ray is cast against the boat through parry3d's BVH; a hit is shaded with
