@@ -37,7 +37,7 @@ impl GpuMesh {
         })
     }
 
-    /// Every triangle in one draw, with whatever textures are bound (the depth-only cap).
+    /// Every triangle in one draw: the depth-only cap, whose pipeline reads no texture.
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         self.bind(pass);
         pass.draw_indexed(0..self.count, 0, 0..1);
@@ -327,6 +327,7 @@ impl BoatPass {
         if let Some(mesh) = mesh {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
+            // Only the clip cap has no colour target, and its layout has no texture group.
             if colors.is_empty() {
                 mesh.draw(&mut pass);
             } else {
