@@ -1,11 +1,14 @@
 //! Good models (tests/data/models, made by tests/data/generate.py): the same skiff as GLB,
 //! as .gltf with an external buffer and image, and as .gltf with data URIs; the same hull as
-//! a Z-up centimetre OBJ with an MTL, and without its MTL.
+//! a Z-up centimetre OBJ with an MTL, and without its MTL. Also the checker boat
+//! (tests/checker), written per run.
+
+mod checker;
 
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
-use water_ssr::{Mesh, Vertex};
+use glam::{Vec2, Vec3};
+use water_ssr::{Mesh, Vertex, Wrap};
 use water_ssr_assets::{load_model, LoadedModel, ModelOptions, UpAxis, FIT_LENGTH};
 
 fn models() -> PathBuf {
@@ -104,24 +107,34 @@ fn normals_are_transformed_or_generated() {
     assert_eq!(with_color(&m.mesh, MAST).len(), 36);
 }
 
+/// The albedo the renderer draws at the keel and at the bow's sheer: the vertex colour times
+/// the hull's texture at the vertex's coordinate (the hull is the only textured part).
 fn hull_colors_at_keel_and_sheer(m: &LoadedModel) -> (Vec3, Vec3) {
+    let [texture] = m.mesh.textures.as_slice() else { panic!("one texture expected: {:?}", m.mesh.textures.len()) };
+    let albedo = |v: &Vertex| Vec3::from(v.color) * texture.sample(Vec2::from(v.uv));
     // The keel line is the lowest part of the hull; the texture's bottom rows are red there.
     let (lo, _) = m.mesh.bounds().unwrap();
     let keel = m.mesh.vertices.iter().find(|v| (v.position[1] - lo.y).abs() < 1e-4).unwrap();
     // The bow's sheer is the highest hull point; the texture's top rows are blue there.
     let hull = m.mesh.vertices.iter().filter(|v| ![CABIN, MAST, DECK].contains(&v.color));
     let bow = hull.max_by(|a, b| a.position[1].total_cmp(&b.position[1])).unwrap();
-    (Vec3::from(keel.color), Vec3::from(bow.color))
+    (albedo(keel), albedo(bow))
 }
 
 #[test]
-fn base_colour_texture_is_baked_into_vertex_colours() {
+fn base_colour_texture_is_sampled_through_the_vertex_coordinates() {
     let m = load("skiff.glb", &as_authored());
     let (keel, sheer) = hull_colors_at_keel_and_sheer(&m);
     assert!((keel - srgb(RED)).abs().max_element() < 1e-5, "keel {keel} vs red {}", srgb(RED));
     assert!((sheer - srgb(BLUE)).abs().max_element() < 1e-5, "sheer {sheer} vs blue {}", srgb(BLUE));
-    // The deck's base-colour factor, untextured.
+    // The texture is kept, not baked: the hull's vertices carry the (white) factor.
+    assert!(m.mesh.vertices.iter().any(|v| v.color == [1.0; 3]));
+    // The deck's base-colour factor, untextured: the hull is one textured draw, the rest
+    // untextured ones.
     assert!(m.mesh.vertices.iter().any(|v| v.color == DECK));
+    let draws = m.mesh.draws();
+    assert_eq!(draws.iter().filter(|d| d.texture == Some(0)).count(), 1, "{draws:?}");
+    assert_eq!(draws.last().unwrap().indices.end as usize, m.mesh.indices.len());
 }
 
 #[test]
@@ -189,4 +202,34 @@ fn a_loaded_model_replaces_the_boat_and_its_clip() {
     assert!(scene.water_clip.vertices.is_empty());
     assert_eq!(scene.float_points.len(), 5);
     scene.validate().unwrap();
+}
+
+#[test]
+fn the_checker_boat_keeps_its_texture_transform_wrap_modes_and_factor() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("models_checker");
+    // KHR_texture_transform is required by the file, and accepted.
+    let m = load_model(&checker::write_checker_boat(&dir, true), &ModelOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(m.warnings.is_empty(), "a used and supported extension is not `ignored`: {:?}", m.warnings);
+    assert_eq!((m.stats.parts, m.stats.textures), (2, 1));
+    let [texture] = m.mesh.textures.as_slice() else { panic!("one texture: {}", m.mesh.textures.len()) };
+    assert_eq!(texture.wrap, [Wrap::Repeat, Wrap::Clamp], "the sampler's wrapS and wrapT");
+    assert_eq!((texture.image.width(), texture.image.height()), (8, 8));
+    // The sides' coordinates are scaled by the transform: u runs 0..2, v 0..1.
+    let sides: Vec<&Vertex> = m.mesh.vertices.iter().filter(|v| v.color == checker::SIDE_FACTOR).collect();
+    assert_eq!(sides.len(), 8, "two textured quads");
+    let (u_max, v_max) = sides.iter().fold((0.0f32, 0.0f32), |(u, v), s| (u.max(s.uv[0]), v.max(s.uv[1])));
+    assert_eq!((u_max, v_max), (2.0, 1.0));
+    // Sides first, textured; the rest untextured with its factor.
+    let draws = m.mesh.draws();
+    assert_eq!(draws.iter().map(|d| d.texture).collect::<Vec<_>>(), [Some(0), None], "{draws:?}");
+    assert_eq!(draws[0].indices, 0..12);
+    assert!(m.mesh.vertices.iter().filter(|v| v.uv == [0.0; 2]).any(|v| v.color == checker::HULL_FACTOR));
+    // The squares' centres: u' = 2u repeats, so u' = 0.25 and 1.25 are orange, 0.75 teal.
+    for (u, want) in [(0.25, checker::ORANGE), (1.25, checker::ORANGE), (0.75, checker::TEAL), (1.75, checker::TEAL)] {
+        let got = texture.sample(Vec2::new(u, 0.25));
+        assert!((got - srgb(want)).abs().max_element() < 1e-6, "u' = {u}: {got} vs {}", srgb(want));
+    }
+    // Without the extension required (only used), the same model loads.
+    let optional = load_model(&checker::write_checker_boat(&dir.join("optional"), false), &ModelOptions::default()).unwrap();
+    assert_eq!(optional.mesh, m.mesh);
 }
