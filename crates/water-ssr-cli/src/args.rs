@@ -40,6 +40,14 @@ impl CameraArgs {
     }
 }
 
+/// `camera` as the options that place it (`--eye x,y,z --target x,y,z --fov DEG`), to paste
+/// into `water-ssr render` or `view`. Rust prints the shortest decimal that parses back to the
+/// same `f32`, so the pasted options give exactly this camera.
+pub fn camera_options(camera: &Camera) -> String {
+    let v = |v: Vec3| format!("{},{},{}", v.x, v.y, v.z);
+    format!("--eye {} --target {} --fov {}", v(camera.eye), v(camera.target), camera.fov_y_deg)
+}
+
 /// Parses a tracing method name.
 pub fn parse_method(s: &str) -> Result<TraceMethod, String> {
     TraceMethod::from_name(s).ok_or_else(|| {
@@ -148,5 +156,25 @@ mod tests {
         assert!(parse_vec3("1,2").is_err());
         assert!(parse_vec3("1,2,x").is_err());
         assert!(parse_vec3("1,2,NaN").is_err());
+    }
+
+    #[test]
+    fn printed_camera_options_parse_back_to_the_same_camera() {
+        #[derive(clap::Parser)]
+        struct Cli {
+            #[command(flatten)]
+            camera: CameraArgs,
+        }
+        use clap::Parser;
+        // Negative and long fractional coordinates: the hyphen and the digits must survive.
+        let camera = Camera {
+            eye: Vec3::new(-3.25, 0.1 + 0.2, 1e-3),
+            target: Vec3::new(7.0, -0.6, 1.0 / 3.0),
+            fov_y_deg: 47.5,
+            ..Camera::default()
+        };
+        let line = camera_options(&camera);
+        let cli = Cli::try_parse_from(std::iter::once("x").chain(line.split(' '))).unwrap_or_else(|e| panic!("{line}: {e}"));
+        assert_eq!(cli.camera.apply(Camera::default()).unwrap(), camera, "{line}");
     }
 }

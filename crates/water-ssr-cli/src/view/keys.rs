@@ -18,6 +18,8 @@ pub enum Action {
     ToggleFly,
     /// Back to the starting camera.
     ResetCamera,
+    /// Print the camera to standard output as the options that place it.
+    PrintCamera,
     /// Vertical sync on or off.
     ToggleVsync,
     /// Pause or resume the animation.
@@ -36,6 +38,7 @@ pub const SHORTCUTS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::F12, "F12", Action::Screenshot, "save a screenshot to a new PNG in the current folder"),
     (KeyCode::KeyF, "F", Action::ToggleFly, "switch between orbit and fly camera"),
     (KeyCode::KeyR, "R", Action::ResetCamera, "reset the camera"),
+    (KeyCode::KeyC, "C", Action::PrintCamera, "print the camera as --eye --target --fov options for `render`"),
     (KeyCode::KeyV, "V", Action::ToggleVsync, "vertical sync on / off"),
     (KeyCode::Space, "Space", Action::TogglePause, "pause / resume the animation"),
     (KeyCode::KeyB, "B", Action::ToggleSplit, "split-screen A/B comparison on / off"),

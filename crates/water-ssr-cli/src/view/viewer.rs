@@ -1,6 +1,7 @@
 //! The viewer's state and its input handling: window, GPU, egui, scene, camera and panel.
 //! Drawing a frame is in [`super::frame`]; the overlays in [`super::overlay`].
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -268,6 +269,19 @@ impl Viewer {
             Action::ResetCamera => {
                 self.camera.reset();
                 p.fov = self.camera.fov_y_deg();
+            }
+            Action::PrintCamera => {
+                // Standard output, one line per press: the options reproduce this view in
+                // `water-ssr render` (or a later `view`), and scripts can read them. Not
+                // println!, which panics where standard output is closed; the line is shown
+                // over the scene either way.
+                let line = crate::args::camera_options(&self.camera.camera());
+                let mut out = std::io::stdout().lock();
+                let message = match writeln!(out, "{line}").and_then(|()| out.flush()) {
+                    Ok(()) => format!("camera printed: {line}"),
+                    Err(e) => format!("camera: {line} (standard output: {e})"),
+                };
+                self.status = Some((message, Instant::now()));
             }
             Action::ToggleVsync => p.vsync = !p.vsync,
             Action::TogglePause => p.paused = !p.paused,
