@@ -124,8 +124,13 @@ impl CameraController {
         }
     }
 
-    /// Fly for `dt` seconds along `local` (x right, y world up, z forward, each -1..1).
+    /// Fly for `dt` seconds along `local` (x right, y world up, z forward, each -1..1). In
+    /// orbit mode it does nothing: WASD/QE are fly-mode keys (the help says so), and an
+    /// orbit camera that drifts when a letter is held would surprise.
     pub fn fly(&mut self, local: Vec3, dt: f32, fast: bool) {
+        if self.mode != CameraMode::Fly {
+            return;
+        }
         let speed = FLY_SPEED * if fast { 5.0 } else { 1.0 };
         let step = (self.right() * local.x + Vec3::Y * local.y + self.forward() * local.z) * speed * dt;
         if step.is_finite() {
@@ -172,6 +177,9 @@ mod tests {
     #[test]
     fn fly_look_keeps_the_eye_and_wasd_moves_it() {
         let mut c = CameraController::new(Camera::default());
+        let before = c.clone();
+        c.fly(Vec3::Z, 0.5, false);
+        assert_eq!(c, before, "the fly keys do not move the orbit camera");
         c.toggle_mode();
         let eye = c.camera().eye;
         c.drag_rotate(80.0, 20.0);
