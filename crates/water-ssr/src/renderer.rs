@@ -232,7 +232,7 @@ impl Renderer {
 
         // boat -> scene colour, normal, depth; cap -> clip depth; sky -> output;
         // water surface -> position, normal, depth; scene depth -> pyramid;
-        // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample);
+        // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample -> retrace);
         // (hit texture, scene colour, sky) -> water shading -> output; boat -> output.
         let t = &self.targets;
         let profiler = &self.profiler;

@@ -13,8 +13,8 @@
 //   a ray that passed behind a thicker surface steps on beside it at the finest level.
 // The walk covers only the part of the segment inside the pyramid's occupied bounds (the
 // screen rectangle of everything drawn); the first `hiz_start_steps` cells are walked at the
-// finest level, for contact hits next to the origin; `max_iterations` caps the loop. Rays toward the eye never get here:
-// ssr/dispatch.wgsl gives them to the DDA.
+// finest level, for contact hits next to the origin; `max_iterations` caps the loop. Rays
+// toward the eye never get here: ssr/dispatch.wgsl gives them to the DDA.
 
 // The ray: start (uv, z) and its change over the whole segment t in [0, 1].
 struct HizRay {

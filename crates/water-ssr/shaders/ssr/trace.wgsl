@@ -1,8 +1,9 @@
 // ssr/trace.wgsl: the trace pass's entry points (docs/method.md, "Hit validation").
 //
 // One fragment per pixel of the full-resolution targets, or per texel of the half-resolution
-// ones (2x2 pixels), where the block's first pixel of visible water is traced for all four. On visible water it builds the reflected ray from the water's
-// stored position and normal, runs the method's `trace_ray`, and validates the hit: off
+// ones (2x2 pixels), where the block's first pixel of visible water is traced for all four.
+// On visible water it builds the reflected ray from the water's stored position and normal,
+// runs the method's `trace_ray`, and validates the hit: off
 // screen, background and back-face hits are refused; the rest are weighed by the thickness
 // confidence `(1 - smoothstep(0, thickness, gap))^2` and by the screen-edge, distance and
 // toward-camera fades. Each test follows its flag, so the seed's behaviour is one setting
@@ -107,8 +108,7 @@ fn trace_pixel(texel: vec2<i32>) -> Traced {
 
 // Full-screen fragment passes rather than compute dispatches: no storage textures, which
 // WebGL2 lacks. Pixels with nothing to trace are discarded and keep the targets' cleared
-// zeros (a miss, no fetches): on llvmpipe a discard is what lets a block of pixels skip the
-// rest of the shader, which otherwise runs, masked, for pixels that returned early.
+// zeros (a miss, no fetches).
 struct FullOutput {
     @location(0) hit: vec4<f32>,
     @location(1) fetches: vec4<f32>,

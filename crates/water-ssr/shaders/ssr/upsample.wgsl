@@ -55,8 +55,6 @@ fn plane_depth(pixel: vec2<f32>, point: vec3<f32>, n: vec3<f32>, fallback: f32) 
     return select(fallback, -(dir * t).z, t > 0.0);
 }
 
-// A sample's (or a sum of samples') weight, then its hit and fetches: confidence, UV,
-// distance, fetches.
 // A sum of weighted samples: weight, hit (x, y the UV and w the distance, each times
 // confidence; z the confidence) and fetches.
 struct Blend {

@@ -71,7 +71,7 @@ pub struct HalfTargets {
     pub guide: Target,
 }
 
-/// Timestamp writes of the trace's three passes.
+/// Timestamp writes of the trace's four passes.
 #[derive(Default)]
 pub struct SsrTimestamps<'a> {
     /// The pyramid build (compute).
@@ -293,7 +293,7 @@ impl SsrPass {
     }
 
     /// Records the pyramid (built only for Hi-Z, which alone reads it), the trace and, at half
-    /// resolution, the upsample. Passes that have nothing to do are recorded empty when they
+    /// resolution, the upsample and the retrace. Passes that have nothing to do are recorded empty when they
     /// carry timestamps, so that every pass is always timed. With SSR off the trace still
     /// clears its outputs, so shading sees misses. Full-resolution passes run only where
     /// `water_depth` (the water surface pass's depth, of the targets' size) holds water.
