@@ -190,6 +190,7 @@ struct SsrFile {
     max_iterations: Option<u32>,
     hiz_start_steps: Option<u32>,
     validation: Option<bool>,
+    exact: Option<bool>,
 }
 
 /// `ssr.resolution`: rays per pixel.
@@ -522,10 +523,13 @@ impl Table<SsrSettings> for SsrFile {
             jitter: pick(self.jitter, d.jitter),
             max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
             hiz_start_steps: self.hiz_start_steps.unwrap_or(d.hiz_start_steps),
-            validation: match self.validation {
-                Some(true) => HitValidation::default(),
-                Some(false) => HitValidation::off(),
-                None => d.validation,
+            validation: {
+                let v = match self.validation {
+                    Some(true) => HitValidation::default(),
+                    Some(false) => HitValidation::off(),
+                    None => d.validation,
+                };
+                HitValidation { exact: self.exact.unwrap_or(v.exact), ..v }
             },
         }
     }
@@ -546,6 +550,7 @@ impl Table<SsrSettings> for SsrFile {
             max_iterations: Some(r.max_iterations),
             hiz_start_steps: Some(r.hiz_start_steps),
             validation: Some(r.validation != HitValidation::off()),
+            exact: Some(r.validation.exact),
         }
     }
 }
@@ -648,6 +653,7 @@ const COMMENTS: &[(&str, &str)] = &[
     ("ssr.max_iterations", "dda/hiz: loop iterations per ray, 1..8192"),
     ("ssr.hiz_start_steps", "hiz: single-texel steps before the traversal, 0..16"),
     ("ssr.validation", "hit validation (off-screen, background, back-face, confidence, fades)"),
+    ("ssr.exact", "dda/hiz: check hits against the triangles shown around them (after validation)"),
 ];
 
 const HEADER: &str = "\

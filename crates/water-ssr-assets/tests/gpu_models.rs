@@ -144,18 +144,22 @@ fn checker_scene(test: &str, flat: bool, textured: bool) -> Scene {
 
 /// The bound for the textured boat's reflection-hit IoU.
 const MIN_TEXTURED_HIT_IOU: f64 = 0.95;
-/// How much higher the textured boat's FLIP over hit pixels may be than the same boat's
-/// untextured, on a diffuse boat (`specular` 0): the margin that the `compare` tests allow
-/// on every figure.
-const MAX_DIFFUSE_FLIP_INCREASE: f64 = 0.02;
+/// FLIP over hit pixels of the textured diffuse boat (`specular` 0, so that SSR's
+/// view-independent colour is the exact answer), flat water then waves: measured 0.029 and
+/// 0.015, plus the margin that the `compare` tests allow on every figure. Until the exact hit
+/// test these were bounded as the same boat untextured plus that margin, then 0.043 + 0.02 and
+/// 0.037 + 0.02; the untextured boat now reaches 0.009 and 0.001, which leaves the texture's
+/// own resampling (the reflection reads the rendered image, filtered between its pixels, where
+/// the reference samples the texture at the exact point) as most of what remains.
+const MAX_DIFFUSE_TEXTURED_FLIP_HITS: [f64; 2] = [0.029 + 0.02, 0.015 + 0.02];
 /// FLIP over hit pixels of the textured boat with the default material, flat water then
-/// waves, as measured (the same boat untextured: 0.219 and 0.136), plus that margin. Higher
-/// than untextured, and than the built-in boat's 0.171 on the `calm` case, because SSR
+/// waves, as measured (the same boat untextured: 0.205 and 0.116), plus that margin. Higher
+/// than untextured, and than the built-in boat's 0.132 on the `calm` case, because SSR
 /// shows the boat as the camera sees it: the Blinn-Phong highlight that the water point sees
 /// on the box's flat side (and the reference draws, like the planar mirror) is missing, and
 /// on saturated orange and teal that costs more FLIP than on grey. The diffuse bound above
 /// is the one that judges the texture.
-const MAX_TEXTURED_FLIP_HITS: [f64; 2] = [0.294 + 0.02, 0.177 + 0.02];
+const MAX_TEXTURED_FLIP_HITS: [f64; 2] = [0.288 + 0.02, 0.170 + 0.02];
 
 /// The checker boat against the reference on flat water and on waves, with the default
 /// material and with a diffuse one (no highlight, so that SSR's view-independent colour is
@@ -196,8 +200,8 @@ fn the_textured_boat_agrees_with_the_reference() {
             }
             let [untextured, textured] = [flips[0], flips[1]];
             if diffuse {
-                let bound = untextured + MAX_DIFFUSE_FLIP_INCREASE;
-                assert!(textured <= bound, "flat={flat}, diffuse: FLIP over hits {textured:.3} > untextured {untextured:.3} + margin");
+                let bound = MAX_DIFFUSE_TEXTURED_FLIP_HITS[water];
+                assert!(textured <= bound, "flat={flat}, diffuse: FLIP over hits {textured:.3} > {bound:.3} (untextured {untextured:.3})");
             } else {
                 let bound = MAX_TEXTURED_FLIP_HITS[water];
                 assert!(textured <= bound, "flat={flat}: FLIP over hits {textured:.3} > {bound:.3}");

@@ -90,6 +90,10 @@ pub struct SsrArgs {
     /// Turn every hit-validation step off (the seed's behaviour).
     #[arg(long)]
     pub no_validation: bool,
+    /// dda/hiz: turn the exact hit test off, keeping the thickness test alone (the ray is no
+    /// longer checked against the triangles shown around each hit).
+    #[arg(long, conflicts_with = "no_validation")]
+    pub no_exact: bool,
     /// Fade hits within this fraction of the screen size from its edge, 0..0.5; 0 = off
     /// [default: 0].
     #[arg(long, allow_negative_numbers = true, conflicts_with = "no_validation")]
@@ -131,7 +135,11 @@ impl SsrArgs {
             validation: if self.no_validation {
                 HitValidation::off()
             } else {
-                HitValidation { edge_fade: self.edge_fade.unwrap_or(d.validation.edge_fade), ..d.validation }
+                HitValidation {
+                    edge_fade: self.edge_fade.unwrap_or(d.validation.edge_fade),
+                    exact: d.validation.exact && !self.no_exact,
+                    ..d.validation
+                }
             },
             enabled: d.enabled && !self.no_ssr,
             max_steps: self.max_steps.unwrap_or(d.max_steps),

@@ -46,12 +46,12 @@ fn number(row: &Value, key: &str) -> f64 {
 const MEASURED: [(&str, &str, f64, f64, f64, f64); 8] = [
     ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
     ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.185),
-    ("calm", "dda", 0.915, 0.064, 0.045, 0.179),
-    ("calm", "hiz", 0.943, 0.025, 0.039, 0.171),
+    ("calm", "dda", 0.937, 0.014, 0.059, 0.148),
+    ("calm", "hiz", 0.953, 0.006, 0.046, 0.140),
     ("top-down", "linear", 0.705, 0.455, 0.162, 0.506),
     ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
-    ("top-down", "dda", 0.597, 0.089, 0.382, 0.381),
-    ("top-down", "hiz", 0.597, 0.089, 0.382, 0.381),
+    ("top-down", "dda", 0.619, 0.025, 0.378, 0.372),
+    ("top-down", "hiz", 0.619, 0.025, 0.378, 0.372),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
 /// few silhouette pixels between LLVM versions; 0.02 is about 2% of the hit pixels.
@@ -123,9 +123,23 @@ fn compare_on_calm_and_top_down() {
     let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));
     let ratio = |key: &str| number(hiz, key) / number(linear, key);
     eprintln!("hiz/linear fetches: mean {:.3}, p99 {:.3}", ratio("fetches_mean"), ratio("fetches_p99"));
-    // The issue asks for at most 0.25x (mean) and 0.5x (p99); measured here 0.077x and 0.17x,
-    // held to those plus a small margin.
+    // The issue asks for at most 0.25x (mean) and 0.5x (p99); measured here 0.022x and 0.18x,
+    // held to 0.10x and 0.20x.
     assert!(ratio("fetches_mean") <= 0.10 && ratio("fetches_p99") <= 0.20, "Hi-Z must fetch far less than the linear march");
+
+    // The exact hit test removes the false hits beside thin and edge-on surfaces: without it
+    // (measured at this size) calm 0.025 and top-down 0.089, with it 0.006 and 0.025.
+    let no_exact = dir.join("no-exact.json");
+    let args = ["--suite", "calm,top-down", "--method", "hiz", "--width", "256", "--height", "144", "--no-exact", "--json"];
+    let out = compare(&[&args[..], &[no_exact.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows_off: Vec<Value> = serde_json::from_slice(&std::fs::read(&no_exact).unwrap()).unwrap();
+    for (case, least_gain) in [("calm", 0.01), ("top-down", 0.04)] {
+        let off = rows_off.iter().find(|r| r["case"] == case).unwrap_or_else(|| panic!("no --no-exact row {case}"));
+        let (with, without) = (number(row(case, "hiz"), "false_hit_rate"), number(off, "false_hit_rate"));
+        eprintln!("{case}: false-hit rate {with:.3} with the exact test, {without:.3} without");
+        assert!(with + least_gain <= without, "{case}: the exact test must remove false hits: {with:.3} with, {without:.3} without");
+    }
 }
 
 #[test]

@@ -38,10 +38,13 @@ struct VertexOutput {
     @location(1) normal: vec3<f32>,
     @location(2) color: vec3<f32>,
     @location(3) uv: vec2<f32>,
+    // The draw's first triangle in the mesh's index buffer (its first instance, see
+    // BoatPass): primitive_index counts from zero in each draw.
+    @location(4) @interpolate(flat) first_triangle: u32,
 };
 
 @vertex
-fn vs_main(in: VertexInput) -> VertexOutput {
+fn vs_main(in: VertexInput, @builtin(instance_index) first_triangle: u32) -> VertexOutput {
     let world = boat.model * vec4<f32>(in.position, 1.0);
     var out: VertexOutput;
     out.clip = camera.view_proj * (boat.mirror * world);
@@ -49,6 +52,7 @@ fn vs_main(in: VertexInput) -> VertexOutput {
     out.normal = (boat.normal_model * vec4<f32>(in.normal, 0.0)).xyz;
     out.color = in.color;
     out.uv = in.uv;
+    out.first_triangle = first_triangle;
     return out;
 }
 
@@ -89,12 +93,14 @@ struct SceneOutput {
     @location(0) color: vec4<f32>,
     // xyz: world-space normal facing the camera, for the trace's back-face test.
     @location(1) normal: vec4<f32>,
+    // 1 + the mesh triangle drawn here, for the trace's exact hit test; 0 = unknown.
+    @location(2) triangle: u32,
 };
 
-// The offscreen scene pass: colour, and the normal the camera sees.
-@fragment
-fn fs_scene(in: VertexOutput) -> SceneOutput {
-    return SceneOutput(lit(in), vec4<f32>(facing_normal(in), 1.0));
+// The offscreen scene pass: colour, the normal the camera sees and the triangle
+// (`fs_scene` is boat_scene.wgsl's or boat_scene_ids.wgsl's, by device feature).
+fn scene_output(in: VertexOutput, triangle: u32) -> SceneOutput {
+    return SceneOutput(lit(in), vec4<f32>(facing_normal(in), 1.0), triangle);
 }
 
 @vertex

@@ -40,6 +40,7 @@
 //!         scene_normal: None, // camera-facing normals, if you have them, for the back-face test
 //!         clip_depth: None,
 //!         environment: my_sky_cube,
+//!         triangles: None, // your mesh and per-pixel triangle ids, for the exact hit test
 //!     };
 //!     let bindings = pass.bind(device, &inputs);
 //!     // Every frame:

@@ -7,7 +7,7 @@ use crate::error::{ReadbackError, SizeError};
 use crate::passes::BoatPass;
 use crate::readback::{read_rgba16f, Image};
 use crate::scene::{Mesh, Scene};
-use crate::targets::{check_size, Target, DEPTH_FORMAT, NORMAL_FORMAT, SCENE_COLOR_FORMAT};
+use crate::targets::{check_size, Target, DEPTH_FORMAT, NORMAL_FORMAT, SCENE_COLOR_FORMAT, TRIANGLE_FORMAT};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
 
 /// Rendering the planar-mirror image failed.
@@ -37,11 +37,12 @@ pub fn render_planar_mirror(
     let color = Target::new(&ctx.device, "mirror::color", size, SCENE_COLOR_FORMAT);
     let depth = Target::new(&ctx.device, "mirror::depth", size, DEPTH_FORMAT);
     let normal = Target::new(&ctx.device, "mirror::normal", size, NORMAL_FORMAT);
+    let triangle = Target::new(&ctx.device, "mirror::triangle", size, TRIANGLE_FORMAT);
     let pass = BoatPass::new(&ctx.device, &ctx.queue, &scene.boat, &Mesh::default(), SCENE_COLOR_FORMAT);
     let boat = BoatUniform::new(scene.boat_transform(t), camera, &scene.material, Some(plane));
     pass.prepare(&ctx.queue, &CameraUniform::new(camera, size.0, size.1), &LightUniform::new(&scene.sun, &scene.sky), &boat);
     let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("mirror::encoder") });
-    pass.record_scene(&mut encoder, &color.view, &normal.view, &depth.view, None);
+    pass.record_scene(&mut encoder, &color.view, &normal.view, &triangle.view, &depth.view, None);
     ctx.queue.submit([encoder.finish()]);
     Ok(read_rgba16f(&ctx.device, &ctx.queue, &color.texture)?)
 }

@@ -5,7 +5,9 @@
 use crate::camera::Camera;
 use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
-use crate::passes::{BoatPass, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
+use crate::passes::{
+    BoatPass, SceneTriangles, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps,
+};
 use crate::scene::{MeshView, Scene};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::SceneTargets;
@@ -135,7 +137,7 @@ impl Renderer {
         let boat = BoatPass::new(&device, &queue, &scene.boat, &scene.water_clip, config.output_format);
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
         let water = WaterPass::new(&device, &queue, config.output_format);
-        let water_bindings = bind_water(&device, &water, &targets, &sky);
+        let water_bindings = bind_water(&device, &water, &targets, &sky, &boat);
         let profiler = FrameProfiler::new(&device);
         Ok(Self { device, queue, config, scene, ssr, targets, boat, sky, water, water_bindings, profiler })
     }
@@ -147,7 +149,7 @@ impl Renderer {
             return Ok(());
         }
         self.targets = SceneTargets::new(&self.device, size, self.config.debug_outputs)?;
-        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky);
+        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.boat);
         self.config.size = size;
         Ok(())
     }
@@ -187,7 +189,7 @@ impl Renderer {
         sun.validate()?;
         sky.validate()?;
         self.sky.set_sky(&self.device, &self.queue, &sky, &sun);
-        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky);
+        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.boat);
         self.scene.sun = sun;
         self.scene.sky = sky;
         Ok(())
@@ -243,6 +245,7 @@ impl Renderer {
             encoder,
             &t.scene_color.view,
             &t.scene_normal.view,
+            &t.scene_triangle.view,
             &t.scene_depth.view,
             query.render_pass_timestamp_writes(),
         );
@@ -304,7 +307,7 @@ impl Renderer {
     }
 }
 
-fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, sky: &SkyPass) -> WaterBindings {
+fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, sky: &SkyPass, boat: &BoatPass) -> WaterBindings {
     water.bind(
         device,
         &WaterInputs {
@@ -314,6 +317,7 @@ fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, 
             scene_normal: Some(&targets.scene_normal.view),
             clip_depth: Some(&targets.clip_depth.view),
             environment: sky.cube_view(),
+            triangles: boat.triangles().map(|buffers| SceneTriangles { ids: &targets.scene_triangle.view, buffers }),
         },
     )
 }

@@ -161,6 +161,13 @@ pub struct HitValidation {
     /// Weigh each hit by how close the ray passed to the surface:
     /// `(1 - smoothstep(0, thickness, gap))^2`, `gap` the depth difference in metres.
     pub confidence: bool,
+    /// Check each hit the thickness test accepts against the scene's triangles: the ray must
+    /// meet the triangle shown at the hit pixel or at one of its four neighbours, and the hit
+    /// moves to it. This refuses rays that pass beside a thin surface or just past an edge
+    /// (`docs/method.md`, "Exact hits"). Dda and Hi-Z only; needs triangle ids (the device's
+    /// `primitive_index` and [`crate::passes::SceneTriangles`]), and without them does nothing.
+    /// Costs five id reads and up to five triangle tests per candidate hit.
+    pub exact: bool,
     /// Fade hits within this fraction of the screen size from its edge, in [0, 0.5]; 0 = off,
     /// the default: against the reference the fade only removes right answers (a boat cut by
     /// the screen edge reflects up to that edge), so it is for taste, softening the seam where
@@ -177,7 +184,16 @@ pub struct HitValidation {
 
 impl Default for HitValidation {
     fn default() -> Self {
-        Self { offscreen: true, background: true, backfaces: true, confidence: true, edge_fade: 0.0, distance_fade: 0.0, camera_fade: 1.0 }
+        Self {
+            offscreen: true,
+            background: true,
+            backfaces: true,
+            confidence: true,
+            exact: true,
+            edge_fade: 0.0,
+            distance_fade: 0.0,
+            camera_fade: 1.0,
+        }
     }
 }
 
@@ -189,6 +205,7 @@ impl HitValidation {
             background: false,
             backfaces: false,
             confidence: false,
+            exact: false,
             edge_fade: 0.0,
             distance_fade: 0.0,
             camera_fade: 1.0,

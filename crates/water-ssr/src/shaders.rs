@@ -12,6 +12,10 @@ pub const COMMON: &str = include_str!("../shaders/common.wgsl");
 pub const GERSTNER: &str = include_str!("../shaders/gerstner.wgsl");
 /// The boat pass (and the water-clip cap).
 pub const BOAT: &str = include_str!("../shaders/boat.wgsl");
+/// The boat's scene-pass entry point without triangle ids.
+pub const BOAT_SCENE: &str = include_str!("../shaders/boat_scene.wgsl");
+/// The boat's scene-pass entry point writing triangle ids (needs `primitive_index`).
+pub const BOAT_SCENE_IDS: &str = include_str!("../shaders/boat_scene_ids.wgsl");
 /// The vertex stage of the full-screen passes.
 pub const FULLSCREEN: &str = include_str!("../shaders/fullscreen.wgsl");
 /// The skybox pass.
@@ -24,6 +28,8 @@ pub const WATER_SURFACE: &str = include_str!("../shaders/water_surface.wgsl");
 pub const WATER_SHADE: &str = include_str!("../shaders/water_shade.wgsl");
 /// What every SSR tracing method shares.
 pub const SSR_COMMON: &str = include_str!("../shaders/ssr/common.wgsl");
+/// The exact hit test against the scene's triangles.
+pub const SSR_EXACT: &str = include_str!("../shaders/ssr/exact.wgsl");
 /// The seed's linear march.
 pub const SSR_LINEAR: &str = include_str!("../shaders/ssr/linear.wgsl");
 /// Screen-space DDA.
@@ -49,6 +55,9 @@ pub fn constants() -> String {
     out += &format!("const MAX_WAVES: u32 = {MAX_WAVES}u;\n");
     out += &format!("const MAX_PYRAMID_LEVELS: u32 = {MAX_PYRAMID_LEVELS}u;\n");
     out += &format!("const BOUNDS_LEVEL: u32 = {}u;\n", crate::passes::ssr::pyramid::BOUNDS_LEVEL);
+    out += &format!("const VERTEX_FLOATS: u32 = {}u;\n", std::mem::size_of::<crate::scene::Vertex>() / 4);
+    out += &format!("const NO_NEIGHBOUR: u32 = {}u;\n", crate::scene::mesh::NO_NEIGHBOUR);
+    out += &format!("const MANY_NEIGHBOURS: u32 = {}u;\n", crate::scene::mesh::MANY_NEIGHBOURS);
     out += &format!("const BACKFACE_TOLERANCE: f32 = {:?};\n", crate::settings::BACKFACE_TOLERANCE);
     for (name, bit) in ssr_flags::ALL {
         out += &format!("const {name}: u32 = {bit}u;\n");
@@ -70,9 +79,14 @@ fn module(parts: &[&str]) -> String {
     out
 }
 
-/// Complete module source of the boat pass.
-pub fn boat_module() -> String {
-    module(&[COMMON, BOAT])
+/// Complete module source of the boat pass; with `triangle_ids` (the device has
+/// `Features::PRIMITIVE_INDEX`) its scene pass writes each fragment's triangle.
+pub fn boat_module(triangle_ids: bool) -> String {
+    if triangle_ids {
+        "enable primitive_index;\n".to_owned() + &module(&[COMMON, BOAT, BOAT_SCENE_IDS])
+    } else {
+        module(&[COMMON, BOAT, BOAT_SCENE])
+    }
 }
 
 /// Complete module source of the sky pass.
@@ -94,7 +108,7 @@ pub fn water_shade_module() -> String {
 /// constant `TRACE_METHOD` that picks one (`ssr/dispatch.wgsl`).
 pub fn ssr_trace_module(method: TraceMethod) -> String {
     let pick = format!("const TRACE_METHOD: u32 = {}u;\n", method.code());
-    module(&[&pick, COMMON, FULLSCREEN, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
+    module(&[&pick, COMMON, FULLSCREEN, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_EXACT, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
 }
 
 /// Complete module source of the half-resolution upsample pass for `method`: the trace
@@ -117,7 +131,8 @@ pub fn debug_view_module() -> String {
 /// Every complete module, with its name, for validation.
 pub fn all_modules() -> Vec<(String, String)> {
     let mut all = vec![
-        ("boat".to_owned(), boat_module()),
+        ("boat".to_owned(), boat_module(false)),
+        ("boat_triangle_ids".to_owned(), boat_module(true)),
         ("sky".to_owned(), sky_module()),
         ("water_surface".to_owned(), water_surface_module()),
         ("water_shade".to_owned(), water_shade_module()),

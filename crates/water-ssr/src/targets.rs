@@ -8,6 +8,9 @@ pub const SCENE_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16F
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Format of the scene's camera-facing normals (the trace's back-face test).
 pub const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the scene's triangle ids (1 + the index of the boat triangle seen, 0 = none),
+/// read by the trace's exact hit test.
+pub const TRIANGLE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 /// Format of the water's world position, read by the trace and the shading.
 pub const POSITION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// Format of the debug outputs (reflection layer, trace data).
@@ -69,6 +72,8 @@ pub struct SceneTargets {
     pub scene_depth: Target,
     /// Pass 1 normals: world space, facing the camera, zero where nothing was drawn.
     pub scene_normal: Target,
+    /// Pass 1 triangle ids ([`TRIANGLE_FORMAT`]): 1 + the boat triangle seen, 0 elsewhere.
+    pub scene_triangle: Target,
     /// Depth of the hull openings; water behind it is not drawn.
     pub clip_depth: Target,
     /// Depth of the final image (water, then boat).
@@ -86,6 +91,7 @@ impl SceneTargets {
             scene_color: Target::new(device, "SceneTargets::scene_color", size, SCENE_COLOR_FORMAT),
             scene_depth: Target::new(device, "SceneTargets::scene_depth", size, DEPTH_FORMAT),
             scene_normal: Target::new(device, "SceneTargets::scene_normal", size, NORMAL_FORMAT),
+            scene_triangle: Target::new(device, "SceneTargets::scene_triangle", size, TRIANGLE_FORMAT),
             clip_depth: Target::new(device, "SceneTargets::clip_depth", size, DEPTH_FORMAT),
             output_depth: Target::new(device, "SceneTargets::output_depth", size, DEPTH_FORMAT),
             debug: debug.then(|| DebugTargets {

@@ -141,14 +141,17 @@ pub mod ssr_flags {
     pub const REJECT_BACKFACES: u32 = 16;
     /// Hits are weighed by the thickness confidence.
     pub const CONFIDENCE: u32 = 32;
+    /// Candidate hits are checked against the scene's triangles.
+    pub const EXACT: u32 = 64;
     /// Every flag, with its WGSL name.
-    pub const ALL: [(&str, u32); 6] = [
+    pub const ALL: [(&str, u32); 7] = [
         ("SSR_ENABLED", ENABLED),
         ("SSR_REFINE", REFINE),
         ("SSR_REJECT_OFFSCREEN", REJECT_OFFSCREEN),
         ("SSR_REJECT_BACKGROUND", REJECT_BACKGROUND),
         ("SSR_REJECT_BACKFACES", REJECT_BACKFACES),
         ("SSR_CONFIDENCE", CONFIDENCE),
+        ("SSR_EXACT", EXACT),
     ];
 }
 
@@ -199,7 +202,8 @@ impl From<&SsrSettings> for SsrUniform {
             | bit(v.offscreen, ssr_flags::REJECT_OFFSCREEN)
             | bit(v.background, ssr_flags::REJECT_BACKGROUND)
             | bit(v.backfaces, ssr_flags::REJECT_BACKFACES)
-            | bit(v.confidence, ssr_flags::CONFIDENCE);
+            | bit(v.confidence, ssr_flags::CONFIDENCE)
+            | bit(v.exact, ssr_flags::EXACT);
         Self {
             max_steps: s.max_steps,
             refine_steps: if s.refine { s.refine_steps } else { 0 },
@@ -297,7 +301,8 @@ mod tests {
             | ssr_flags::REJECT_OFFSCREEN
             | ssr_flags::REJECT_BACKGROUND
             | ssr_flags::REJECT_BACKFACES
-            | ssr_flags::CONFIDENCE;
+            | ssr_flags::CONFIDENCE
+            | ssr_flags::EXACT;
         assert_eq!(u.flags, all);
     }
 

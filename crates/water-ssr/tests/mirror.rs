@@ -14,10 +14,11 @@ use water_ssr::{Camera, HitValidation, Scene, SsrSettings, TraceMethod, TraceRes
 
 /// Hit-mask IoU every method must reach at every test camera.
 const MIN_IOU: f64 = 0.85;
-/// The FLIP target. No method reaches it at all three cameras (`docs/quality.md`):
-/// SSR reuses what the camera sees, so surfaces hidden from it (the hull under the cabin, the
-/// far side of the sail) and the view-dependent highlight differ from the mirror, which is
-/// why the high camera 2 stays above it. Each method is held to the FLIP it reaches below.
+/// The FLIP target, which Dda and Hi-Z reach at all three cameras since the exact
+/// hit test (docs/method.md, "Exact hits"); the seed's march does not (0.172 / 0.075 / 0.246:
+/// SSR reuses what the camera sees, so surfaces hidden from it and the view-dependent highlight
+/// differ from the mirror, and the march's hits are a step long). Each method is also held to
+/// the FLIP it reaches below.
 const TARGET_FLIP: f64 = 0.15;
 /// Margin over the measured FLIP, the same for every camera and method: lavapipe's
 /// rasterisation of the 320x180 test images moves a few silhouette pixels between LLVM
@@ -40,8 +41,8 @@ fn settings(method: TraceMethod) -> SsrSettings {
 fn measured(method: TraceMethod) -> [(f64, f64); 3] {
     match method {
         TraceMethod::Linear => [(0.931, 0.172), (0.943, 0.075), (0.891, 0.246)],
-        TraceMethod::Dda => [(0.927, 0.176), (0.928, 0.077), (0.939, 0.199)],
-        TraceMethod::HiZ => [(0.950, 0.162), (0.954, 0.072), (0.939, 0.190)],
+        TraceMethod::Dda => [(0.953, 0.144), (0.970, 0.017), (0.946, 0.106)],
+        TraceMethod::HiZ => [(0.969, 0.142), (0.991, 0.015), (0.948, 0.100)],
     }
 }
 
@@ -73,10 +74,12 @@ fn every_method_matches_the_planar_mirror_on_flat_water() {
             let (iou, flip) = measured(method)[k];
             let frame = render(&ctx, &scene, &settings(method), camera, SIZE);
             let min_iou = (iou - IOU_MARGIN).max(MIN_IOU);
-            check(&format!("mirror_{method}_camera{k}"), &frame, &mirror, min_iou, flip + FLIP_MARGIN);
+            let s = check(&format!("mirror_{method}_camera{k}"), &frame, &mirror, min_iou, flip + FLIP_MARGIN);
+            if method != TraceMethod::Linear {
+                assert!(s.flip <= TARGET_FLIP, "mirror_{method}_camera{k}: FLIP {:.3} over the target {TARGET_FLIP}", s.flip);
+            }
         }
     }
-    eprintln!("FLIP target {TARGET_FLIP}: see docs/quality.md for the cameras that miss it");
     common::assert_clean(&ctx);
 }
 

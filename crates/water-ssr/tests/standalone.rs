@@ -129,6 +129,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
         scene_normal: None,
         clip_depth: None,
         environment: &sky,
+        triangles: None,
     };
     let bindings = pass.bind(&ctx.device, &inputs);
     let (sun, sky_settings, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());

@@ -332,6 +332,9 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
             *validation = if on { HitValidation::default() } else { HitValidation::off() };
         }
         if *method != TraceMethod::Linear {
+            ui.checkbox(&mut validation.exact, "exact hit test");
+        }
+        if *method != TraceMethod::Linear {
             return;
         }
         int(ui, max_steps, MAX_STEPS, true, "max steps");

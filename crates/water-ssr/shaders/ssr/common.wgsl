@@ -50,6 +50,8 @@ struct Hit {
     gap: f32,
     // View-space distance from the ray origin to the hit, metres.
     distance: f32,
+    // The exact test's distance to the triangle met (ssr/exact.wgsl); 0 when it did not run.
+    exact_distance: f32,
     // Depth or pyramid texels read.
     fetches: u32,
 };

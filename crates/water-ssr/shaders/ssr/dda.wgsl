@@ -20,6 +20,9 @@ struct DdaRay {
     k0: f32,
     dk: f32,
     permuted: bool,
+    // The view-space ray, for the exact test.
+    origin: vec3<f32>,
+    dir: vec3<f32>,
 };
 
 fn dda_view_point(ray: DdaRay, t: f32) -> vec3<f32> {
@@ -33,6 +36,7 @@ fn dda_pixel(ray: DdaRay, t: f32) -> vec2<f32> {
 
 // Whether the ray over [t - half, t + half] meets the surface stored at the pixel at t; the
 // gap is how far its nearest point lies behind that surface (0 when the interval spans it).
+// Only the thickness test: single pixels are also given the exact test (`dda_exact_test`).
 fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
     let pixel = dda_pixel(ray, t);
     let uv = pixel / screen_size();
@@ -44,13 +48,22 @@ fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
     let d = textureLoad(scene_depth, texel_at(uv), 0);
     let surface = eye_depth(uv, d);
     if ray_far >= surface && ray_near <= surface + ssr.thickness {
-        (*hit).found = true;
         (*hit).uv = uv;
         (*hit).gap = max(ray_near - surface, 0.0);
         (*hit).distance = dda_crossing(ray, surface, max(t - half, 0.0), t + half);
+        (*hit).found = true;
         return true;
     }
     return false;
+}
+
+// `dda_test` over the single pixel at t, then the exact test (ssr/exact.wgsl) there.
+fn dda_exact_test(ray: DdaRay, t: f32, hit: ptr<function, Hit>) -> bool {
+    if !dda_test(ray, t, 0.5, hit) {
+        return false;
+    }
+    (*hit).found = confirm_hit(ray.origin, ray.dir, texel_at((*hit).uv), hit);
+    return (*hit).found;
 }
 
 // Where in [lo, hi] the ray's depth equals `surface` (eye depth): -Q.z / k is a ratio of
@@ -62,6 +75,26 @@ fn dda_crossing(ray: DdaRay, surface: f32, lo: f32, hi: f32) -> f32 {
         return 0.5 * (lo + hi);
     }
     return clamp(-(ray.q0.z + surface * ray.k0) / den, lo, hi);
+}
+
+// Refines the candidate `hit` of the stride ending at t: the first single pixel over the
+// stride that hits, exact-tested; without one, the candidate itself, exact-tested at its
+// pixel. False when the exact test refuses it: the march goes on.
+fn dda_refine(ray: DdaRay, t: f32, stride: f32, start: f32, hit: ptr<function, Hit>) -> bool {
+    if stride > 1.0 {
+        var fine = max(t - stride + 1.0, start);
+        var refined: Hit;
+        refined.fetches = (*hit).fetches;
+        while fine < t {
+            if dda_exact_test(ray, fine, &refined) {
+                *hit = refined;
+                return true;
+            }
+            fine += 1.0;
+        }
+        (*hit).fetches = refined.fetches;
+    }
+    return confirm_hit(ray.origin, ray.dir, texel_at((*hit).uv), hit);
 }
 
 fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
@@ -101,6 +134,8 @@ fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     ray.dq = (q1 - q0) * inv_dx;
     ray.k0 = k0;
     ray.dk = (k1 - k0) * inv_dx;
+    ray.origin = origin;
+    ray.dir = dir;
     let length_px = abs(delta.x);
     let stride = f32(ssr.stride);
     let start = 1.0 + pixel_noise(texel) * ssr.jitter * stride;
@@ -109,31 +144,19 @@ fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     var iterations = 0u;
     while t <= length_px && iterations < ssr.max_iterations {
         iterations += 1u;
-        if dda_test(ray, t, 0.5 * stride, &hit) {
+        var candidate: Hit;
+        candidate.fetches = hit.fetches;
+        if dda_test(ray, t, 0.5 * stride, &candidate) && dda_refine(ray, t, stride, start, &candidate) {
+            hit = candidate;
             break;
         }
+        hit.fetches = candidate.fetches;
         t += stride;
     }
     if !hit.found {
         return hit;
     }
-    // Refine: the first single pixel over the last stride that hits.
-    if ssr.stride > 1u {
-        var fine = max(t - stride + 1.0, start);
-        var refined: Hit;
-        refined.fetches = hit.fetches;
-        while fine < t {
-            if dda_test(ray, fine, 0.5, &refined) {
-                break;
-            }
-            fine += 1.0;
-        }
-        hit.fetches = refined.fetches;
-        if refined.found {
-            hit = refined;
-        }
-    }
     // `distance` holds the crossing's t until here.
-    hit.distance = length(dda_view_point(ray, hit.distance) - origin);
+    hit.distance = select(length(dda_view_point(ray, hit.distance) - origin), hit.exact_distance, hit.exact_distance > 0.0);
     return hit;
 }

@@ -12,6 +12,9 @@
 // the move they came out a pixel off. Hit UVs and distances are averaged weighed by
 // confidence.
 //
+// Each blended hit is then checked with the pixel's own reflected ray against the triangles
+// around it (ssr/exact.wgsl), which places it exactly or sends the pixel to the retrace.
+//
 // Where the samples that count do not agree (some hit and some miss, at the reflection's
 // outline; or they hit different surfaces, where the hit distance jumps), or where none counts
 // (a depth edge), no blend of them is right: the pixel is marked (depth 0 in the retrace mask,
@@ -160,8 +163,33 @@ fn fs_upsample(@builtin(position) position: vec4<f32>) -> UpsampleOutput {
     let confidence = sum.hit.z;
     if confidence > 0.0 {
         result = vec4<f32>(sum.hit.xy / confidence, confidence / sum.weight, sum.hit.w / confidence);
+        let checked = exact_upsampled(texel, surface.xyz, result);
+        if checked.hit.z < 0.0 {
+            return UpsampleOutput(vec4<f32>(0.0), vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 0.0);
+        }
+        return UpsampleOutput(checked.hit, vec4<f32>(shared_fetches + checked.fetches, 0.0, 0.0, 0.0), 1.0);
     }
     return UpsampleOutput(result, vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 1.0);
+}
+
+// The blended hit `blend` checked with this pixel's own reflected ray against the triangles
+// around it (ssr/exact.wgsl): the neighbours' hits only predict where this pixel's ray lands.
+// Returns the hit moved to the triangle met, at its exact UV and distance; z < 0 when the ray
+// meets none of them there (retrace the pixel); `blend` when nothing is proven or the method
+// has no exact test; with the ids read as fetches.
+fn exact_upsampled(texel: vec2<i32>, world: vec3<f32>, blend: vec4<f32>) -> Traced {
+    if TRACE_METHOD == METHOD_LINEAR || !has_flag(SSR_EXACT) {
+        return Traced(blend, 0.0);
+    }
+    let start = ray_start(texel, world);
+    let e = exact_hit(start.origin, start.dir, texel_at(blend.xy));
+    if !e.known {
+        return Traced(blend, f32(e.fetches));
+    }
+    if !e.found {
+        return Traced(vec4<f32>(0.0, 0.0, -1.0, 0.0), f32(e.fetches));
+    }
+    return Traced(vec4<f32>(exact_hit_uv(start.origin, start.dir, e), blend.z, e.distance), f32(e.fetches));
 }
 
 // The marked pixels, traced at full resolution. Their fetches are the retrace's alone: the

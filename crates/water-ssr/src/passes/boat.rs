@@ -6,8 +6,9 @@
 use wgpu::util::DeviceExt;
 
 use super::{color_attachment, depth_attachment, depth_state, opaque, sampler_entry, texture_entry, uniform_buffer, uniform_entry};
+use crate::passes::ssr::TriangleBuffers;
 use crate::scene::{BoatTexture, Mesh, MeshDraw, TextureImage, Vertex, Wrap};
-use crate::targets::{NORMAL_FORMAT, SCENE_COLOR_FORMAT};
+use crate::targets::{NORMAL_FORMAT, SCENE_COLOR_FORMAT, TRIANGLE_FORMAT};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
 
 /// What base-colour textures are stored as: the shader reads linear values, the hardware
@@ -19,10 +20,13 @@ struct GpuMesh {
     indices: wgpu::Buffer,
     count: u32,
     draws: Vec<MeshDraw>,
+    /// [`Mesh::triangle_neighbours`], for the trace's exact test (the boat's mesh only).
+    neighbours: Option<wgpu::Buffer>,
 }
 
 impl GpuMesh {
-    fn new(device: &wgpu::Device, mesh: &Mesh, label: &str) -> Option<Self> {
+    /// `extra` usages are added to both buffers (the boat's are also the trace's storage).
+    fn new(device: &wgpu::Device, mesh: &Mesh, label: &str, extra: wgpu::BufferUsages) -> Option<Self> {
         if mesh.indices.is_empty() {
             return None;
         }
@@ -30,10 +34,13 @@ impl GpuMesh {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(&format!("{label}_{suffix}")), contents, usage })
         };
         Some(Self {
-            vertices: init("vertices", bytemuck::cast_slice(&mesh.vertices), wgpu::BufferUsages::VERTEX),
-            indices: init("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX),
+            vertices: init("vertices", bytemuck::cast_slice(&mesh.vertices), wgpu::BufferUsages::VERTEX | extra),
+            indices: init("indices", bytemuck::cast_slice(&mesh.indices), wgpu::BufferUsages::INDEX | extra),
             count: mesh.indices.len() as u32,
             draws: mesh.draws(),
+            neighbours: extra
+                .contains(wgpu::BufferUsages::STORAGE)
+                .then(|| init("neighbours", bytemuck::cast_slice(&mesh.triangle_neighbours()), wgpu::BufferUsages::STORAGE)),
         })
     }
 
@@ -43,12 +50,14 @@ impl GpuMesh {
         pass.draw_indexed(0..self.count, 0, 0..1);
     }
 
-    /// One draw per part, each with its texture's bind group (group 1).
+    /// One draw per part, each with its texture's bind group (group 1). The instance index
+    /// is the part's first triangle, from which the scene pass numbers its triangles.
     fn draw_textured(&self, pass: &mut wgpu::RenderPass<'_>, textures: &BoatTextures) {
         self.bind(pass);
         for draw in &self.draws {
             pass.set_bind_group(1, textures.group(draw.texture), &[]);
-            pass.draw_indexed(draw.indices.clone(), 0, 0..1);
+            let first_triangle = draw.indices.start / 3;
+            pass.draw_indexed(draw.indices.clone(), 0, first_triangle..first_triangle + 1);
         }
     }
 
@@ -153,6 +162,7 @@ pub struct BoatPass {
     mesh: Option<GpuMesh>,
     clip: Option<GpuMesh>,
     textures: BoatTextures,
+    triangle_ids: bool,
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
@@ -163,6 +173,7 @@ impl BoatPass {
     /// the boat's textures (uploaded through `queue`).
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, mesh: &Mesh, clip: &Mesh, output_format: wgpu::TextureFormat) -> Self {
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
+        let triangle_ids = device.features().contains(wgpu::Features::PRIMITIVE_INDEX);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("BoatPass::bind_group_layout"),
             entries: &[uniform_entry(0, stages), uniform_entry(1, stages), uniform_entry(2, stages)],
@@ -181,7 +192,7 @@ impl BoatPass {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("BoatPass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::boat_module().into()),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::boat_module(triangle_ids).into()),
         });
         let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("BoatPass::texture_layout"),
@@ -232,11 +243,16 @@ impl BoatPass {
             })
         };
         Self {
-            scene_pipeline: pipeline("BoatPass::scene_pipeline", &[opaque(SCENE_COLOR_FORMAT), opaque(NORMAL_FORMAT)], "fs_scene"),
+            scene_pipeline: pipeline(
+                "BoatPass::scene_pipeline",
+                &[opaque(SCENE_COLOR_FORMAT), opaque(NORMAL_FORMAT), opaque(TRIANGLE_FORMAT)],
+                "fs_scene",
+            ),
             overlay_pipeline: pipeline("BoatPass::overlay_pipeline", &[opaque(output_format)], "fs_main"),
             clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
-            mesh: GpuMesh::new(device, mesh, "BoatPass::mesh"),
-            clip: GpuMesh::new(device, clip, "BoatPass::clip"),
+            mesh: GpuMesh::new(device, mesh, "BoatPass::mesh", wgpu::BufferUsages::STORAGE),
+            clip: GpuMesh::new(device, clip, "BoatPass::clip", wgpu::BufferUsages::empty()),
+            triangle_ids,
             textures: BoatTextures::new(device, queue, &texture_layout, &mesh.textures),
             camera,
             light,
@@ -252,14 +268,35 @@ impl BoatPass {
         queue.write_buffer(&self.boat, 0, bytemuck::bytes_of(boat));
     }
 
+    /// What the trace's exact hit test reads of the boat: its vertex, index and neighbour
+    /// buffers and the uniform whose first 64 bytes are the object-to-world matrix; `None`
+    /// without a mesh.
+    pub fn triangles(&self) -> Option<TriangleBuffers<'_>> {
+        let mesh = self.mesh.as_ref()?;
+        Some(TriangleBuffers {
+            vertices: &mesh.vertices,
+            indices: &mesh.indices,
+            neighbours: mesh.neighbours.as_ref()?,
+            model: wgpu::BufferBinding { buffer: &self.boat, offset: 0, size: std::num::NonZeroU64::new(64) },
+        })
+    }
+
+    /// Whether the scene pass writes triangle ids (the device has `primitive_index`); without
+    /// them the trace keeps its thickness test.
+    pub fn writes_triangle_ids(&self) -> bool {
+        self.triangle_ids
+    }
+
     /// The offscreen scene: clears `color` (Rgba16Float) to transparent black, `normal`
-    /// ([`NORMAL_FORMAT`]) to zero and `depth` to far, then draws the boat's colour and its
-    /// camera-facing world normals.
+    /// ([`NORMAL_FORMAT`]) and `triangle` ([`TRIANGLE_FORMAT`]) to zero and `depth` to far,
+    /// then draws the boat's colour, its camera-facing world normals and 1 + the index of
+    /// the triangle seen (0 when the device cannot number them).
     pub fn record_scene(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         color: &wgpu::TextureView,
         normal: &wgpu::TextureView,
+        triangle: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -269,7 +306,7 @@ impl BoatPass {
             "BoatPass::scene",
             &self.scene_pipeline,
             self.mesh.as_ref(),
-            &[color_attachment(color, clear), color_attachment(normal, clear)],
+            &[color_attachment(color, clear), color_attachment(normal, clear), color_attachment(triangle, clear)],
             depth_attachment(depth, true),
             timestamps,
         );

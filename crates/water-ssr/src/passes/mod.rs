@@ -9,7 +9,7 @@ pub mod water;
 
 pub use boat::BoatPass;
 pub use sky::SkyPass;
-pub use ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+pub use ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TriangleBuffers};
 pub use water::{WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
 
 pub(crate) fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str) -> wgpu::Buffer {

@@ -56,7 +56,45 @@ pub struct Mesh {
     pub parts: Vec<MeshPart>,
 }
 
+/// [`Mesh::triangle_neighbours`] across an open edge: the surface ends there.
+pub const NO_NEIGHBOUR: u32 = u32::MAX;
+/// [`Mesh::triangle_neighbours`] across an edge shared by more than two triangles.
+pub const MANY_NEIGHBOURS: u32 = u32::MAX - 1;
+
 impl Mesh {
+    /// For each triangle, the triangle across each of its edges, the edge opposite its first,
+    /// second and third vertex in turn: [`NO_NEIGHBOUR`] at an open edge, [`MANY_NEIGHBOURS`]
+    /// where more than two meet. Vertices are welded by position (to 10 µm), since meshes
+    /// split them at colour, normal and texture seams. The trace's exact test walks the
+    /// surface with it (`docs/method.md`, "Exact hits").
+    pub fn triangle_neighbours(&self) -> Vec<[u32; 3]> {
+        use std::collections::HashMap;
+        let key = |i: u32| self.vertices.get(i as usize).map(|v| v.position.map(|c| (c * 1e5).round() as i64));
+        let mut edges: HashMap<_, Vec<(u32, usize)>> = HashMap::new();
+        for (t, tri) in self.indices.chunks_exact(3).enumerate() {
+            for k in 0..3 {
+                let (a, b) = (key(tri[(k + 1) % 3]), key(tri[(k + 2) % 3]));
+                edges.entry(if a <= b { (a, b) } else { (b, a) }).or_default().push((t as u32, k));
+            }
+        }
+        let mut out = vec![[NO_NEIGHBOUR; 3]; self.triangle_count()];
+        for shared in edges.values() {
+            match shared.as_slice() {
+                [_] => {}
+                [(t0, k0), (t1, k1)] => {
+                    out[*t0 as usize][*k0] = *t1;
+                    out[*t1 as usize][*k1] = *t0;
+                }
+                many => {
+                    for (t, k) in many {
+                        out[*t as usize][*k] = MANY_NEIGHBOURS;
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
@@ -165,6 +203,35 @@ mod tests {
 
     use super::*;
     use crate::scene::texture::TextureImage;
+
+    #[test]
+    fn neighbours_join_split_vertices_and_mark_open_and_shared_edges() {
+        // A quad of two flat triangles (a b c, a c d): its vertices are not shared, so only
+        // welding by position finds the diagonal a-c.
+        let mut quad = Mesh::default();
+        let (a, b, c, d) = (Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y);
+        quad.quad(a, b, c, d, [1.0; 3]);
+        assert_eq!(quad.vertices.len(), 6);
+        // Edges opposite each vertex: (b c), (c a), (a b) in the first; (c d), (d a), (a c) in the second.
+        assert_eq!(quad.triangle_neighbours(), [[NO_NEIGHBOUR, 1, NO_NEIGHBOUR], [NO_NEIGHBOUR, NO_NEIGHBOUR, 0]]);
+
+        // A closed box: every edge has exactly one neighbour, and the relation is mutual.
+        let mut cube = Mesh::default();
+        cube.cuboid(Vec3::ZERO, Vec3::ONE, [1.0; 3]);
+        let n = cube.triangle_neighbours();
+        for (t, across) in n.iter().enumerate() {
+            for &u in across {
+                assert!((u as usize) < n.len(), "triangle {t}: {across:?}");
+                assert!(n[u as usize].contains(&(t as u32)), "triangle {t} and {u} must be neighbours both ways");
+            }
+        }
+
+        // A third triangle on the diagonal: that edge joins more than two.
+        quad.triangle(a, c, Vec3::Z, [1.0; 3]);
+        let n = quad.triangle_neighbours();
+        assert_eq!((n[0][1], n[1][2], n[2][2]), (MANY_NEIGHBOURS, MANY_NEIGHBOURS, MANY_NEIGHBOURS));
+        assert_eq!(Mesh::default().triangle_neighbours(), Vec::<[u32; 3]>::new());
+    }
 
     #[test]
     fn parts_become_draws_that_cover_every_triangle_once() {

@@ -35,6 +35,29 @@ pub struct SsrInputs<'a> {
     pub surface_position: &'a wgpu::TextureView,
     /// The water's world-space normal (xyz); any float format.
     pub surface_normal: &'a wgpu::TextureView,
+    /// The scene's triangles; `None` turns the exact hit test off.
+    pub triangles: Option<SceneTriangles<'a>>,
+}
+
+/// A mesh's triangles as the exact hit test reads them (`docs/method.md`, "Exact hits").
+pub struct TriangleBuffers<'a> {
+    /// Vertices in [`crate::scene::Vertex`] layout, object space; `STORAGE` usage.
+    pub vertices: &'a wgpu::Buffer,
+    /// `u32` indices, three per triangle; `STORAGE` usage.
+    pub indices: &'a wgpu::Buffer,
+    /// Three `u32` per triangle, [`crate::scene::Mesh::triangle_neighbours`]; `STORAGE` usage.
+    pub neighbours: &'a wgpu::Buffer,
+    /// A 64-byte uniform range holding the object-to-world matrix (column-major `mat4x4<f32>`).
+    pub model: wgpu::BufferBinding<'a>,
+}
+
+/// The scene's triangles, for the exact hit test: which one each pixel shows, and the mesh.
+pub struct SceneTriangles<'a> {
+    /// `R32Uint`, of the output's size: 1 + the index of the triangle seen, 0 where none is
+    /// known (the test then keeps the thickness test there).
+    pub ids: &'a wgpu::TextureView,
+    /// The mesh those indices refer to.
+    pub buffers: TriangleBuffers<'a>,
 }
 
 /// The trace's size-dependent resources: its outputs, the pyramid, and the bind groups over
@@ -171,6 +194,7 @@ pub struct SsrPass {
     upsample_layout: wgpu::BindGroupLayout,
     pyramid: DepthPyramidPass,
     no_normal: wgpu::TextureView,
+    no_triangles: NoTriangles,
     method: TraceMethod,
     resolution: TraceResolution,
     enabled: bool,
@@ -182,7 +206,7 @@ impl SsrPass {
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::uniform_layout"),
-            entries: &[uniform_entry(0, fragment), uniform_entry(1, fragment), uniform_entry(2, fragment)],
+            entries: &[uniform_entry(0, fragment), uniform_entry(1, fragment), uniform_entry(2, fragment), uniform_entry(3, fragment)],
         });
         let camera = uniform_buffer::<CameraUniform>(device, "SsrPass::camera");
         let settings = uniform_buffer::<SsrUniform>(device, "SsrPass::settings");
@@ -196,6 +220,10 @@ impl SsrPass {
                 pyramid::storage_buffer_entry(2, fragment, true),
                 texture_entry_for(fragment, 3, unfilterable, d2),
                 texture_entry_for(fragment, 4, unfilterable, d2),
+                texture_entry_for(fragment, 5, wgpu::TextureSampleType::Uint, d2),
+                pyramid::storage_buffer_entry(6, fragment, true),
+                pyramid::storage_buffer_entry(7, fragment, true),
+                pyramid::storage_buffer_entry(8, fragment, true),
             ],
         });
         let layout = |label: &str, groups: &[&wgpu::BindGroupLayout]| {
@@ -227,6 +255,7 @@ impl SsrPass {
             pyramid: DepthPyramidPass::new(device),
             // A zero normal: the back-face test's dot product is then 0 and refuses nothing.
             no_normal: texel_view(device, "SsrPass::no_normal", wgpu::TextureFormat::Rgba16Float, wgpu::TextureUsages::empty()),
+            no_triangles: NoTriangles::new(device),
             method: TraceMethod::default(),
             resolution: TraceResolution::default(),
             enabled: true,
@@ -248,6 +277,11 @@ impl SsrPass {
         let retrace_mask =
             Target::with_usage(device, "SsrTargets::retrace_mask", size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let pyramid = self.pyramid.pyramid(device, inputs.scene_depth, size).expect("sizes are checked against the device limits");
+        let none = &self.no_triangles;
+        let (ids, vertices, indices, neighbours, model) = match &inputs.triangles {
+            Some(t) => (t.ids, t.buffers.vertices, t.buffers.indices, t.buffers.neighbours, t.buffers.model.clone()),
+            None => (&none.ids, &none.buffer, &none.buffer, &none.buffer, none.model.as_entire_buffer_binding()),
+        };
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::uniform_group"),
             layout: &self.uniform_layout,
@@ -255,6 +289,7 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: self.settings.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: pyramid.layout_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Buffer(model) },
             ],
         });
         let view = wgpu::BindingResource::TextureView;
@@ -267,6 +302,10 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 2, resource: pyramid.buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: view(inputs.surface_position) },
                 wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
+                wgpu::BindGroupEntry { binding: 5, resource: view(ids) },
+                wgpu::BindGroupEntry { binding: 6, resource: vertices.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 7, resource: indices.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 8, resource: neighbours.as_entire_binding() },
             ],
         });
         let upsample_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -340,6 +379,28 @@ impl SsrPass {
                 let attachments = [color_attachment(&targets.half.guide.view, None)];
                 fullscreen_pass(encoder, label, &attachments, None, None, timestamps);
             }
+        }
+    }
+}
+
+/// What the trace binds when it is given no [`SceneTriangles`]: ids of zero ("unknown"
+/// everywhere), so the exact test never runs, over placeholder buffers.
+struct NoTriangles {
+    ids: wgpu::TextureView,
+    buffer: wgpu::Buffer,
+    model: wgpu::Buffer,
+}
+
+impl NoTriangles {
+    fn new(device: &wgpu::Device) -> Self {
+        let buffer = |label: &str, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: 64, usage, mapped_at_creation: false })
+        };
+        Self {
+            // Textures are created zeroed.
+            ids: texel_view(device, "SsrPass::no_triangle_ids", crate::targets::TRIANGLE_FORMAT, wgpu::TextureUsages::empty()),
+            buffer: buffer("SsrPass::no_triangles", wgpu::BufferUsages::STORAGE),
+            model: buffer("SsrPass::no_triangles_model", wgpu::BufferUsages::UNIFORM),
         }
     }
 }

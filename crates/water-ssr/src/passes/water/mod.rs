@@ -13,7 +13,7 @@ use shade::{ShadeInputs, WaterShadePass};
 use surface::{SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
-use crate::passes::ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TriangleBuffers};
 use crate::scene::MeshView;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
@@ -35,6 +35,9 @@ pub struct WaterInputs<'a> {
     pub clip_depth: Option<&'a wgpu::TextureView>,
     /// Environment cube map in linear radiance, shown where SSR misses.
     pub environment: &'a wgpu::TextureView,
+    /// The scene's triangles and which one each pixel shows, for the trace's exact hit test;
+    /// `None` keeps the thickness test alone.
+    pub triangles: Option<SceneTriangles<'a>>,
 }
 
 /// Everything the water pass keeps per set of [`WaterInputs`]: its intermediate targets
@@ -119,6 +122,15 @@ impl WaterPass {
             scene_normal: inputs.scene_normal,
             surface_position: &surface_position.view,
             surface_normal: &surface_normal.view,
+            triangles: inputs.triangles.as_ref().map(|t| SceneTriangles {
+                ids: t.ids,
+                buffers: TriangleBuffers {
+                    vertices: t.buffers.vertices,
+                    indices: t.buffers.indices,
+                    neighbours: t.buffers.neighbours,
+                    model: t.buffers.model.clone(),
+                },
+            }),
         };
         let ssr = self.ssr.targets(device, &ssr_inputs, size);
         let shade_group = self.shade.bind(

@@ -1,0 +1,217 @@
+// ssr/exact.wgsl: the exact hit test (docs/method.md, "Exact hits").
+//
+// The depth buffer holds one sample per pixel. Where a ray passes within a pixel of an edge
+// (a thin mast, a flag seen edge-on, the rim of the hull) it lies behind that sample, and the
+// thickness test cannot tell whether it passed behind the surface or beside it. The scene pass
+// writes which triangle each pixel shows (1 + its index, 0 = unknown); at a candidate hit the
+// ray is intersected with the triangles shown at that pixel and its four neighbours, and the
+// nearest one it meets is the hit. When it meets none of them, a short walk over the mesh
+// from the one seen (across the edge toward where the ray crosses its plane) finds the
+// triangle the ray meets, or shows that it passes beside the surface: past an open edge, or
+// outside a convex one.
+// Needs ssr/common.wgsl and the generated VERTEX_FLOATS.
+
+@group(0) @binding(3) var<uniform> triangles_model: mat4x4<f32>;
+@group(1) @binding(5) var scene_triangle: texture_2d<u32>;
+// Vertices in `Vertex` layout (position first), object space, and three indices a triangle.
+@group(1) @binding(6) var<storage, read> triangle_vertices: array<f32>;
+@group(1) @binding(7) var<storage, read> triangle_indices: array<u32>;
+// Per triangle, the triangle across each edge (opposite each vertex): Mesh::triangle_neighbours.
+@group(1) @binding(8) var<storage, read> triangle_neighbours: array<u32>;
+
+// What the exact test found around one candidate.
+struct ExactHit {
+    // The answer below is proven: the ray meets a triangle, or passes beside the surface.
+    known: bool,
+    found: bool,
+    // The pixel whose triangle the ray meets (its colour is that triangle's), and how far
+    // along the ray, view-space metres.
+    texel: vec2<i32>,
+    distance: f32,
+    // Triangle ids read.
+    fetches: u32,
+};
+
+// Vertex `index` of the index buffer, in view space.
+fn triangle_vertex(index: u32) -> vec3<f32> {
+    let i = triangle_indices[index] * VERTEX_FLOATS;
+    let object = vec4<f32>(triangle_vertices[i], triangle_vertices[i + 1u], triangle_vertices[i + 2u], 1.0);
+    return (camera.view * (triangles_model * object)).xyz;
+}
+
+// Where the unit view-space ray meets the plane of triangle `id - 1`.
+struct TriangleTest {
+    // The plane is crossed ahead of the origin at a finite distance.
+    crosses: bool,
+    // ... inside the triangle, at distance t.
+    inside: bool,
+    t: f32,
+    // Outside it, the edge to cross toward the crossing point: the one opposite the vertex
+    // whose barycentric coordinate is most negative (0, 1, 2).
+    exit: u32,
+};
+
+// Moller & Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection", 1997. The barycentric
+// bounds are widened by a millionth so that a ray through a shared edge meets one of its two
+// triangles.
+fn ray_triangle(origin: vec3<f32>, dir: vec3<f32>, id: u32) -> TriangleTest {
+    var out: TriangleTest;
+    let first = 3u * (id - 1u);
+    let a = triangle_vertex(first);
+    let e1 = triangle_vertex(first + 1u) - a;
+    let e2 = triangle_vertex(first + 2u) - a;
+    let p = cross(dir, e2);
+    let det = dot(e1, p);
+    if abs(det) < 1e-14 {
+        return out;
+    }
+    let inv = 1.0 / det;
+    let s = origin - a;
+    let q = cross(s, e1);
+    let bary = vec3<f32>(0.0, dot(s, p) * inv, dot(dir, q) * inv);
+    let w = vec3<f32>(1.0 - bary.y - bary.z, bary.y, bary.z);
+    out.t = dot(e2, q) * inv;
+    out.crosses = out.t > 0.0;
+    out.inside = out.crosses && all(w >= vec3<f32>(-1e-6));
+    out.exit = select(select(2u, 1u, w.y <= w.z), 0u, w.x <= min(w.y, w.z));
+    return out;
+}
+
+// Most triangles the walk crosses from the one seen toward the one the ray meets.
+const MAX_WALK: u32 = 8u;
+
+// The outcome of a walk over the surface.
+const WALK_UNKNOWN: u32 = 0u;
+const WALK_HIT: u32 = 1u;
+const WALK_MISS: u32 = 2u;
+
+// Walks the surface from triangle `id - 1` toward the ray: from each triangle whose plane the
+// ray crosses outside it, across the edge toward the crossing. The ray meets the surface where
+// the walk finds a triangle it crosses inside (WALK_HIT, `t` in `*distance`); it passes beside
+// it where the walk reaches an open edge or turns straight back over the edge it came across,
+// which the ray passes outside of (WALK_MISS); otherwise nothing is proven.
+fn walk_surface(origin: vec3<f32>, dir: vec3<f32>, start: u32, distance: ptr<function, f32>) -> u32 {
+    var id = start;
+    var previous = 0u;
+    for (var step = 0u; step < MAX_WALK; step++) {
+        let test = ray_triangle(origin, dir, id);
+        if test.inside {
+            *distance = test.t;
+            return WALK_HIT;
+        }
+        if !test.crosses {
+            return WALK_UNKNOWN;
+        }
+        let next = triangle_neighbours[3u * (id - 1u) + test.exit];
+        if next == NO_NEIGHBOUR || next + 1u == previous {
+            return WALK_MISS;
+        }
+        if next == MANY_NEIGHBOURS {
+            return WALK_UNKNOWN;
+        }
+        previous = id;
+        id = next + 1u;
+    }
+    return WALK_UNKNOWN;
+}
+
+// The exact test of the ray (view space, unit `dir`) around `texel`: the triangles shown in
+// the 3x3 pixels there (the crossing may lie in the pixel before the one where the ray was
+// found behind the surface, diagonally too), then a walk from the one shown at `texel`.
+fn exact_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> ExactHit {
+    var out: ExactHit;
+    out.distance = 3.4e38;
+    let size = vec2<i32>(screen_size());
+    var ids: array<u32, 9>;
+    var best = 0u;
+    for (var k = 0; k < 9; k++) {
+        let at = texel + vec2<i32>(k % 3 - 1, k / 3 - 1);
+        ids[k] = 0u;
+        if any(at < vec2<i32>(0)) || any(at >= size) {
+            continue;
+        }
+        let id = textureLoad(scene_triangle, at, 0).r;
+        ids[k] = id;
+        out.fetches += 1u;
+        if id == 0u || id == best {
+            continue;
+        }
+        let test = ray_triangle(origin, dir, id);
+        if test.inside && test.t < out.distance {
+            out.found = true;
+            out.distance = test.t;
+            best = id;
+        }
+    }
+    if out.found {
+        // Of the pixels showing the triangle met, the one nearest where the hit projects.
+        let q = project_uvz(origin + dir * out.distance).xy * screen_size();
+        var nearest = 3.4e38;
+        for (var k = 0; k < 9; k++) {
+            let at = texel + vec2<i32>(k % 3 - 1, k / 3 - 1);
+            let d = distance(vec2<f32>(at) + 0.5, q);
+            if ids[k] == best && d < nearest {
+                nearest = d;
+                out.texel = at;
+            }
+        }
+        out.known = true;
+        return out;
+    }
+    let start = textureLoad(scene_triangle, texel, 0).r;
+    if start == 0u {
+        return out;
+    }
+    // A local, not `&out.distance`: naga 30's SPIR-V writer fails on pointers to members.
+    var distance = 0.0;
+    let walk = walk_surface(origin, dir, start, &distance);
+    out.distance = distance;
+    out.known = walk != WALK_UNKNOWN;
+    out.found = walk == WALK_HIT;
+    out.texel = texel;
+    return out;
+}
+
+// The UV that shading reads for the exact hit `e`: where the hit point projects, inside the
+// pixel that shows the triangle met (for a walk's hidden triangle, the candidate's), and moved
+// to that pixel's centre where the scene colour's bilinear footprint takes in another triangle:
+// shading would blend in its colour, or the background's transparent black at an outline.
+// Inside one triangle the point keeps its own UV, so that the filtered colour follows a
+// texture between pixel centres. Measured (mirror FLIP at its three cameras; the textured
+// diffuse boat's FLIP over hits): the point's own UV everywhere 0.157 / 0.062 / 0.154; the
+// pixel centre everywhere 0.141 / 0.014 / 0.101, textured 0.043; this 0.142 / 0.015 / 0.100,
+// textured 0.029.
+fn exact_hit_uv(origin: vec3<f32>, dir: vec3<f32>, e: ExactHit) -> vec2<f32> {
+    let size = screen_size();
+    let lo = vec2<f32>(e.texel) + 0.01;
+    let projected = clamp(project_uvz(origin + dir * e.distance).xy * size, lo, lo + 0.98);
+    let own = textureLoad(scene_triangle, e.texel, 0).r;
+    let corner = vec2<i32>(floor(projected - 0.5));
+    var mixed = false;
+    for (var k = 0; k < 4; k++) {
+        let at = clamp(corner + vec2<i32>(k & 1, k >> 1u), vec2<i32>(0), vec2<i32>(size) - 1);
+        mixed = mixed || textureLoad(scene_triangle, at, 0).r != own;
+    }
+    return select(projected, vec2<f32>(e.texel) + 0.5, mixed) / size;
+}
+
+// Applies the exact test to a candidate the thickness test accepted at `texel`: returns
+// false when it proves the ray passes beside the surface there; otherwise true, with `hit`
+// moved to the triangle met. Without triangle ids there, or with the test off, it accepts.
+fn confirm_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>, hit: ptr<function, Hit>) -> bool {
+    if !has_flag(SSR_EXACT) {
+        return true;
+    }
+    let e = exact_hit(origin, dir, texel);
+    (*hit).fetches += e.fetches;
+    if !e.known {
+        return true;
+    }
+    if !e.found {
+        return false;
+    }
+    (*hit).uv = exact_hit_uv(origin, dir, e);
+    (*hit).gap = 0.0;
+    (*hit).exact_distance = e.distance;
+    return true;
+}
