@@ -16,6 +16,7 @@ import zlib
 ROOT = os.path.dirname(os.path.abspath(__file__))
 MODELS = os.path.join(ROOT, "models")
 BAD = os.path.join(ROOT, "bad")
+DAMAGED = os.path.join(ROOT, "damaged")
 
 
 def png(width, height, rows):
@@ -242,6 +243,76 @@ def obj_models(tex):
     write(os.path.join(MODELS, "dinghy-no-mtl.obj"), "\n".join(lines).replace("mtllib dinghy.mtl", "mtllib missing.mtl") + "\n")
 
 
+def open_hull():
+    """An open boat: the skiff's hull with a transom and no deck, a thwart and a mast, all
+    without normals (so the loader splits every triangle into vertices of its own and the
+    automatic water clip must weld them to find the rim). Returns (json, bin)."""
+    stations, rows = 24, 8
+    pos, _, _, idx, _, _ = hull(stations, rows)
+    # Transom: a fan from the middle of its top edge over the stern section (station 0 of
+    # both sides, keel to gunwale), so the only opening is the rim.
+    section = [pos[j] for j in range(rows, -1, -1)] + [pos[(stations + 1) * (rows + 1) + j] for j in range(1, rows + 1)]
+    top = section[0][1]
+    centre = len(pos)
+    pos.append((section[0][0], top, 0.0))
+    first = len(pos)
+    pos += section
+    for k in range(len(section) - 1):
+        idx += [centre, first + k, first + k + 1]
+    b = Builder()
+    hull_prim = {"attributes": {"POSITION": b.floats(pos, "VEC3")}, "indices": b.indices(idx), "material": 0}
+    thwart_pos, thwart_idx = box((-0.2, -0.1, -0.5), (0.2, -0.02, 0.5))
+    thwart = {"attributes": {"POSITION": b.floats(thwart_pos, "VEC3")}, "indices": b.indices(thwart_idx), "material": 1}
+    # The mast stands on the thwart and rises through the rim's plane: its own loop in the
+    # cross-section, inside the hull's, is not capped.
+    mast_pos, mast_idx = box((-0.03, -0.02, -0.03), (0.03, 1.8, 0.03))
+    mast = {"attributes": {"POSITION": b.floats(mast_pos, "VEC3")}, "indices": b.indices(mast_idx), "material": 1}
+    doc = {
+        "asset": {"version": "2.0", "generator": "water-ssr tests/data/generate.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"name": "open-hull", "mesh": 0}],
+        "meshes": [{"name": "open-hull", "primitives": [hull_prim, thwart, mast]}],
+        "materials": [
+            {"name": "hull", "pbrMetallicRoughness": {"baseColorFactor": [0.55, 0.12, 0.08, 1]}},
+            {"name": "wood", "pbrMetallicRoughness": {"baseColorFactor": [0.45, 0.28, 0.12, 1]}},
+        ],
+        "accessors": b.accessors,
+        "bufferViews": b.views,
+        "buffers": [{"byteLength": len(b.bin)}],
+    }
+    return doc, bytes(b.bin)
+
+
+def open_models():
+    """The open hull (GLB), and a hand-made cap for it in the model's own units (OBJ, Y up):
+    the rim's outline at the rim's lowest height, for `clip = "open-hull-cap.obj"`."""
+    doc, binary = open_hull()
+    write(os.path.join(MODELS, "open-hull.glb"), glb(doc, binary))
+    stations, rows = 24, 8
+    pos = hull(stations, rows)[0]
+    ring = [pos[i * (rows + 1) + rows] for i in range(stations + 1)]
+    ring += [pos[(stations + 1) * (rows + 1) + i * (rows + 1) + rows] for i in range(stations, -1, -1)]
+    low = min(p[1] for p in ring)
+    lines = ["# The open hull's water clip, model units (Y up): written by tests/data/generate.py"]
+    lines += ["v %.6f %.6f %.6f" % (p[0], low, p[2]) for p in ring]
+    lines += ["f " + " ".join(str(i + 1) for i in range(len(ring)))]
+    write(os.path.join(MODELS, "open-hull-cap.obj"), "\n".join(lines) + "\n")
+
+
+def damaged_models():
+    """Models whose texture image is missing or cannot be decoded: each loads with a warning,
+    the part drawn with its colour factor alone."""
+    corrupt = stripes_png()[:60]
+    factor = {"baseColorFactor": [0.5, 0.25, 1.0, 1]}
+    write(os.path.join(DAMAGED, "corrupt-texture.gltf"), json.dumps(textured_triangle("data:image/png;base64," + base64.b64encode(corrupt).decode(), factor)))
+    write(os.path.join(DAMAGED, "missing-texture.gltf"), json.dumps(textured_triangle("no-such-image.png", factor)))
+    obj_tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+    write(os.path.join(DAMAGED, "corrupt-texture.obj"), "mtllib corrupt-texture.mtl\n" + obj_tri + "usemtl broken\nf 1/1 2/2 3/3\n")
+    write(os.path.join(DAMAGED, "corrupt-texture.mtl"), "newmtl broken\nKd 0.5 0.25 1\nmap_Kd corrupt-texture.png\n")
+    write(os.path.join(DAMAGED, "corrupt-texture.png"), corrupt)
+
+
 def triangle_gltf(positions, indices=None, extra=None, index_count=None):
     """A one-primitive glTF with embedded buffer; `extra` is merged into the document."""
     b = Builder()
@@ -315,7 +386,6 @@ def bad_corpus():
     d["buffers"] = [{"byteLength": 48, "uri": "this-buffer-is-never-read.bin"}]
     files["too-many-triangles.gltf"] = json.dumps(nan_free(d))
     files["huge-texture.gltf"] = json.dumps(textured_triangle("data:image/png;base64," + base64.b64encode(png_header_only(100_000, 100_000)).decode()))
-    files["corrupt-texture.gltf"] = json.dumps(textured_triangle("data:image/png;base64," + base64.b64encode(stripes_png()[:60]).decode()))
 
     obj_tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
     files.update({
@@ -347,6 +417,9 @@ def bad_corpus():
         "bad-scale.toml": "[model]\npath = \"../models/skiff.glb\"\nscale = 0\n",
         "model-missing.toml": "[model]\npath = \"no-such-boat.glb\"\n",
         "model-bad.toml": "[model]\npath = \"truncated.glb\"\n",
+        "clip-bad.toml": "[model]\npath = \"../models/open-hull.glb\"\nclip = \"cap.fbx\"\n",
+        "clip-missing.toml": "[model]\npath = \"../models/open-hull.glb\"\nclip = \"no-such-cap.obj\"\n",
+        "clip-corrupt.toml": "[model]\npath = \"../models/open-hull.glb\"\nclip = \"corrupt.obj\"\n",
         "binary.toml": b"\x00\xff\xfe[sun]\n",
     }
     files.update(scenes)
@@ -362,14 +435,14 @@ def nan_free(doc):
     return doc
 
 
-def textured_triangle(image_uri):
+def textured_triangle(image_uri, factors=None):
     b = Builder()
     doc = {
         "asset": {"version": "2.0"},
         "scenes": [{"nodes": [0]}],
         "nodes": [{"mesh": 0}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": b.floats(TRI, "VEC3"), "TEXCOORD_0": b.floats([(0, 0), (1, 0), (0, 1)], "VEC2")}, "material": 0}]}],
-        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "materials": [{"pbrMetallicRoughness": dict({"baseColorTexture": {"index": 0}}, **(factors or {}))}],
         "textures": [{"source": 0}],
         "images": [{"uri": image_uri}],
         "accessors": b.accessors,
@@ -381,4 +454,6 @@ def textured_triangle(image_uri):
 
 if __name__ == "__main__":
     good_models()
+    open_models()
+    damaged_models()
     bad_corpus()

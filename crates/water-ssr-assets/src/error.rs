@@ -122,6 +122,15 @@ pub enum ModelErrorKind {
     /// The model's size is zero or not finite along some axis, so it cannot be placed.
     #[error("the model is degenerate: its bounding box is {0:?} (model units); it cannot be scaled to float")]
     Degenerate([f32; 3]),
+    /// The water-clip mesh file named for a model could not be loaded; the error is the
+    /// clip file's (the [`ModelError`]'s path is the clip file).
+    #[error("{source} (the water clip of {})", model.display())]
+    Clip {
+        /// The model the clip was for.
+        model: PathBuf,
+        /// What was wrong with the clip file.
+        source: Box<ModelErrorKind>,
+    },
     /// A placement option is out of range.
     #[error("{option} {value} is not allowed: {allowed}")]
     Placement {

@@ -46,6 +46,7 @@
 //!   allocated.
 
 mod accessor;
+mod clip;
 mod error;
 mod geometry;
 mod gltf_load;
@@ -57,6 +58,7 @@ mod texture;
 
 use std::path::Path;
 
+pub use clip::{ClipOption, ClipReport};
 pub use error::{ModelError, ModelErrorKind, SceneFileError, SceneFileErrorKind};
 pub use place::{Placement, UpAxis, DRAFT_FRACTION, FIT_LENGTH};
 pub use scene_file::{default_scene_toml, load_scene_file, parse_scene_str, ModelSpec, SceneSpec};
@@ -103,6 +105,8 @@ pub struct ModelOptions {
     /// How deep the bottom of the model sits below the water, metres; default
     /// [`DRAFT_FRACTION`] of the placed length, at most half the placed height.
     pub draft: Option<f32>,
+    /// The water clip: automatic (the default), none, or a mesh file.
+    pub clip: ClipOption,
     /// Size limits.
     pub limits: Limits,
 }
@@ -131,17 +135,21 @@ pub struct LoadedModel {
     pub placement: Placement,
     /// Counts, for reporting.
     pub stats: ModelStats,
+    /// The water clip, placed as the mesh is (empty: none).
+    pub clip: water_ssr::Mesh,
+    /// Which clip the model got and why, for printing.
+    pub clip_report: ClipReport,
     /// Things ignored or missing that did not stop the load (a missing MTL file, skipped line
     /// primitives...), one sentence each.
     pub warnings: Vec<String>,
 }
 
 impl LoadedModel {
-    /// Puts this model in `scene` as the boat. The water clip is emptied: the embedded boat's
-    /// clip belongs to its hull, and none can be derived from an arbitrary model.
+    /// Puts this model in `scene` as the boat, with its own water clip (the embedded boat's
+    /// clip belongs to the embedded hull).
     pub fn apply_to(self, scene: &mut water_ssr::Scene) {
         scene.boat = self.mesh;
-        scene.water_clip = water_ssr::Mesh::default();
+        scene.water_clip = self.clip;
         scene.float_points = self.float_points;
     }
 }
@@ -181,15 +189,51 @@ pub fn load_model(path: &Path, options: &ModelOptions) -> Result<LoadedModel, Mo
 /// folder is where external buffers, MTL files and images are looked for.
 pub fn load_model_bytes(bytes: &[u8], format: ModelFormat, path: &Path, options: &ModelOptions) -> Result<LoadedModel, ModelError> {
     let err = |kind| ModelError { path: path.to_owned(), kind };
-    let base = path.parent().unwrap_or(Path::new(""));
-    let raw = match format {
-        ModelFormat::Gltf => gltf_load::load(bytes, base, &options.limits),
-        ModelFormat::Obj => obj_load::load(bytes, base, &options.limits),
-    }
-    .map_err(err)?;
+    let raw = read_raw(bytes, format, path, &options.limits).map_err(err)?;
     let stats =
         ModelStats { triangles: raw.mesh.triangle_count(), vertices: raw.mesh.vertices.len(), parts: raw.parts, textures: raw.textures };
     let (mesh, placement) = place::place(raw.mesh, options).map_err(err)?;
     let float_points = place::float_points(&mesh);
-    Ok(LoadedModel { mesh, float_points, placement, stats, warnings: raw.warnings })
+    let mut warnings = raw.warnings;
+    let (clip, clip_report) = match &options.clip {
+        ClipOption::Auto => {
+            let (cap, report, uncapped) = clip::auto_cap(&mesh);
+            warnings.extend(uncapped.into_iter().map(|w| format!("the water clip leaves an opening uncapped: {w}")));
+            (cap, report)
+        }
+        ClipOption::None => (water_ssr::Mesh::default(), ClipReport::Off),
+        ClipOption::File(clip_path) => {
+            let (cap, clip_warnings) = load_clip(clip_path, path, &placement, &options.limits)?;
+            warnings.extend(clip_warnings.into_iter().map(|w| format!("the water clip {}: {w}", clip_path.display())));
+            let report = ClipReport::File { path: clip_path.clone(), triangles: cap.triangle_count() };
+            (cap, report)
+        }
+    };
+    Ok(LoadedModel { mesh, float_points, placement, stats, clip, clip_report, warnings })
+}
+
+/// Reads a model's triangles from `bytes`; `path`'s folder is where the files it refers to
+/// are looked for.
+fn read_raw(bytes: &[u8], format: ModelFormat, path: &Path, limits: &Limits) -> Result<geometry::RawModel, ModelErrorKind> {
+    let base = path.parent().unwrap_or(Path::new(""));
+    match format {
+        ModelFormat::Gltf => gltf_load::load(bytes, base, limits),
+        ModelFormat::Obj => obj_load::load(bytes, base, limits),
+    }
+}
+
+/// Loads the water-clip mesh file `path` made for `model` (in the model's units and axes)
+/// and places it as the model was placed. Its materials are dropped: the clip is depth only.
+fn load_clip(path: &Path, model: &Path, placement: &Placement, limits: &Limits) -> Result<(water_ssr::Mesh, Vec<String>), ModelError> {
+    let err = |kind| ModelError { path: path.to_owned(), kind: ModelErrorKind::Clip { model: model.to_owned(), source: Box::new(kind) } };
+    let format = ModelFormat::from_path(path).ok_or_else(|| {
+        err(ModelErrorKind::UnknownFormat(path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default()))
+    })?;
+    let bytes = read::read_limited(path, limits.max_file_bytes).map_err(err)?;
+    let raw = read_raw(&bytes, format, path, limits).map_err(err)?;
+    let mut mesh = raw.mesh;
+    mesh.textures.clear();
+    mesh.parts.clear();
+    placement.apply(&mut mesh);
+    Ok((mesh, raw.warnings))
 }

@@ -65,6 +65,9 @@ pub struct Placement {
     pub draft_given: bool,
     /// Placed size (x, y, z) in metres.
     pub size: Vec3,
+    /// The point of the model (after turning it to +Y up, in model units) placed at the
+    /// origin: the centre of its footprint, at its bottom.
+    pub origin: Vec3,
 }
 
 impl fmt::Display for Placement {
@@ -81,17 +84,37 @@ impl fmt::Display for Placement {
     }
 }
 
-/// Rotates, scales and moves `mesh` so its footprint is centred on the origin and its bottom
-/// sits `draft` below y = 0.
-pub fn place(mut mesh: Mesh, options: &ModelOptions) -> Result<(Mesh, Placement), ModelErrorKind> {
-    let up = options.up.unwrap_or_default();
+impl Placement {
+    /// Turns, scales and moves `mesh` (in model units and axes) as the model was placed: a
+    /// water-clip mesh made for the model lands where the model did.
+    pub fn apply(&self, mesh: &mut Mesh) {
+        turn_up(mesh, self.up);
+        self.apply_turned(mesh);
+    }
+
+    /// [`Self::apply`] on a mesh already turned to +Y up.
+    fn apply_turned(&self, mesh: &mut Mesh) {
+        for v in &mut mesh.vertices {
+            v.position = ((Vec3::from(v.position) - self.origin) * self.scale - Vec3::Y * self.draft).to_array();
+        }
+    }
+}
+
+/// Turns a Z-up mesh to Y up (-90° about X: +Z becomes +Y, +Y becomes -Z).
+fn turn_up(mesh: &mut Mesh, up: UpAxis) {
     if up == UpAxis::Z {
-        // Rotate -90° about X: +Z becomes +Y, +Y becomes -Z.
         for v in &mut mesh.vertices {
             v.position = [v.position[0], v.position[2], -v.position[1]];
             v.normal = [v.normal[0], v.normal[2], -v.normal[1]];
         }
     }
+}
+
+/// Rotates, scales and moves `mesh` so its footprint is centred on the origin and its bottom
+/// sits `draft` below y = 0.
+pub fn place(mut mesh: Mesh, options: &ModelOptions) -> Result<(Mesh, Placement), ModelErrorKind> {
+    let up = options.up.unwrap_or_default();
+    turn_up(&mut mesh, up);
     let (lo, hi) = mesh.bounds().ok_or(ModelErrorKind::Empty(String::new()))?;
     let extent = hi - lo;
     let length = extent.x.max(extent.z);
@@ -116,10 +139,7 @@ pub fn place(mut mesh: Mesh, options: &ModelOptions) -> Result<(Mesh, Placement)
         Some(d) => d,
         None => (DRAFT_FRACTION * size.x.max(size.z)).min(0.5 * size.y),
     };
-    let centre = Vec3::new(0.5 * (lo.x + hi.x), lo.y, 0.5 * (lo.z + hi.z));
-    for v in &mut mesh.vertices {
-        v.position = ((Vec3::from(v.position) - centre) * scale - Vec3::Y * draft).to_array();
-    }
+    let origin = Vec3::new(0.5 * (lo.x + hi.x), lo.y, 0.5 * (lo.z + hi.z));
     let placement = Placement {
         up,
         up_given: options.up.is_some(),
@@ -129,7 +149,9 @@ pub fn place(mut mesh: Mesh, options: &ModelOptions) -> Result<(Mesh, Placement)
         draft,
         draft_given: options.draft.is_some(),
         size,
+        origin,
     };
+    placement.apply_turned(&mut mesh);
     Ok((mesh, placement))
 }
 

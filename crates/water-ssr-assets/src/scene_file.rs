@@ -6,7 +6,7 @@
 //! A wave in `[[water.waves]]` takes the missing fields from the built-in wave at the same
 //! position (the last built-in wave past the end of that list); its `speed`, when not given,
 //! follows deep-water dispersion `sqrt(g λ / 2π)` of its wavelength, as the built-in waves do.
-//! `[model] path` is relative to the scene file.
+//! `[model] path` is relative to the scene file, and so is a `[model] clip` mesh file.
 //!
 //! [`default_scene_toml`] writes the built-in scene with every field, and loading that text
 //! gives back exactly the built-in settings.
@@ -20,6 +20,7 @@ use water_ssr::{
     WaterSettings, Wave,
 };
 
+use crate::clip::ClipOption;
 use crate::error::{SceneFileError, SceneFileErrorKind};
 use crate::place::UpAxis;
 
@@ -57,14 +58,21 @@ pub struct ModelSpec {
     pub up: Option<UpAxis>,
     /// Depth of the model's bottom below the water, metres.
     pub draft: Option<f32>,
+    /// The water clip (`auto`, `none`, or a mesh file resolved against the scene file's
+    /// folder); `None`: not given (automatic).
+    pub clip: Option<ClipOption>,
 }
 
 impl ModelSpec {
-    /// Placement options from this table, with `limits`.
+    /// Placement and clip options from this table, with `limits`.
     pub fn options(&self, limits: crate::Limits) -> crate::ModelOptions {
-        crate::ModelOptions { scale: self.scale, up: self.up, draft: self.draft, limits }
+        let clip = self.clip.clone().unwrap_or_default();
+        crate::ModelOptions { scale: self.scale, up: self.up, draft: self.draft, clip, limits }
     }
 }
+
+/// What `[model] clip` allows.
+const CLIP_ALLOWED: &str = "must be \"auto\", \"none\" or the path of a .gltf, .glb or .obj mesh file, relative to the scene file";
 
 type Rgb = [f64; 3];
 
@@ -254,6 +262,7 @@ struct ModelFile {
     scale: Option<f64>,
     up: Option<UpAxis>,
     draft: Option<f64>,
+    clip: Option<String>,
 }
 
 /// Loads and validates a scene file.
@@ -275,9 +284,9 @@ pub fn load_scene_file(path: &Path) -> Result<SceneSpec, SceneFileError> {
 /// Parses and validates scene-file text; `base` is the folder `[model] path` is relative to.
 pub fn parse_scene_str(text: &str, base: &Path) -> Result<SceneSpec, SceneFileErrorKind> {
     let file: SceneFile = toml::from_str(text).map_err(|e| parse_error(text, e))?;
-    let spec = file.into_spec(base);
     let invalid =
         |error: SettingsError| SceneFileErrorKind::Invalid { at: locate(text, &error.field).map(|at| line_column(text, at)), error };
+    let spec = file.into_spec(base).map_err(invalid)?;
     spec.scene.validate().map_err(invalid)?;
     spec.camera.validate().map_err(invalid)?;
     spec.ssr.validate().map_err(invalid)?;
@@ -556,19 +565,31 @@ fn merged<S: Clone, T: Table<S>>(table: Option<T>, defaults: &S) -> S {
 }
 
 impl SceneFile {
-    fn into_spec(self, base: &Path) -> SceneSpec {
+    fn into_spec(self, base: &Path) -> Result<SceneSpec, SettingsError> {
         let mut scene = Scene::default();
         scene.sun = merged(self.sun, &scene.sun);
         scene.sky = merged(self.sky, &scene.sky);
         scene.water = merged(self.water, &scene.water);
         scene.material = merged(self.boat, &scene.material);
-        let model = self.model.map(|m| ModelSpec {
-            path: m.path.map(|p| base.join(p)),
-            scale: m.scale.map(|v| v as f32),
-            up: m.up,
-            draft: m.draft.map(|v| v as f32),
-        });
-        SceneSpec { scene, camera: merged(self.camera, &Camera::default()), ssr: merged(self.ssr, &SsrSettings::default()), model }
+        let model = match self.model {
+            None => None,
+            Some(m) => {
+                let clip = m.clip.map(|c| match c.parse::<ClipOption>() {
+                    Ok(ClipOption::File(p)) => Ok(ClipOption::File(base.join(p))),
+                    Ok(other) => Ok(other),
+                    Err(_) => Err(SettingsError { field: "model.clip".into(), value: format!("{c:?}"), allowed: CLIP_ALLOWED.into() }),
+                });
+                Some(ModelSpec {
+                    path: m.path.map(|p| base.join(p)),
+                    scale: m.scale.map(|v| v as f32),
+                    up: m.up,
+                    draft: m.draft.map(|v| v as f32),
+                    clip: clip.transpose()?,
+                })
+            }
+        };
+        let (camera, ssr) = (merged(self.camera, &Camera::default()), merged(self.ssr, &SsrSettings::default()));
+        Ok(SceneSpec { scene, camera, ssr, model })
     }
 }
 
@@ -663,6 +684,9 @@ const MODEL_FOOTER: &str = "
 # scale = 0.01          # model units to metres; omitted: fit the length to 6 m
 # up = \"z\"              # \"y\" (default) or \"z\"
 # draft = 0.5           # metres below the water; omitted: 10% of the length, at most half the height
+# clip = \"auto\"         # what keeps water out of an open hull: \"auto\" (the hull's cross-section
+#                       # below its rim), \"none\", or a mesh file (relative to this file, in the
+#                       # model's own units and axes)
 ";
 
 /// The built-in scene as a commented TOML scene file; loading it gives the built-in settings.

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
 use water_ssr::{Mesh, Vertex, Wrap};
-use water_ssr_assets::{load_model, LoadedModel, ModelOptions, UpAxis, FIT_LENGTH};
+use water_ssr_assets::{load_model, ClipOption, ClipReport, LoadedModel, ModelOptions, UpAxis, FIT_LENGTH};
 
 fn models() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/models")
@@ -197,11 +197,79 @@ fn a_loaded_model_replaces_the_boat_and_its_clip() {
     let mut scene = water_ssr::Scene::default();
     let m = load("skiff.glb", &ModelOptions::default());
     let mesh = m.mesh.clone();
+    // The skiff has no transom: its stern is open down to the keel, which no cap can close.
+    assert!(matches!(&m.clip_report, ClipReport::NotCapped(why) if why.contains("reaches down to the water")), "{}", m.clip_report);
     m.apply_to(&mut scene);
     assert_eq!(scene.boat, mesh);
-    assert!(scene.water_clip.vertices.is_empty());
+    assert!(scene.water_clip.vertices.is_empty(), "the built-in boat's cap is not kept for another model");
     assert_eq!(scene.float_points.len(), 5);
     scene.validate().unwrap();
+}
+
+/// Placed: scale 1.5 (4 m to 6 m), draft 0.6 m, so model y maps to 1.5 (y + 0.8) - 0.6; the
+/// rim's lowest point (model y 0.21, amidships and aft) is at 0.915 m.
+const OPEN_HULL_RIM: f32 = 0.915;
+
+#[test]
+fn the_open_hull_is_capped_below_its_rim_and_the_mast_is_not() {
+    let m = load("open-hull.glb", &ModelOptions::default());
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    let ClipReport::Automatic { low, high, loops, triangles } = m.clip_report.clone() else { panic!("{}", m.clip_report) };
+    // Just below the rim: 0.2% of the 6 m length.
+    assert!((low - (OPEN_HULL_RIM - 0.012)).abs() < 1e-3 && low == high, "{low} {high}");
+    assert_eq!((loops, triangles), (1, m.clip.triangle_count()));
+    let (lo, hi) = m.clip.bounds().unwrap();
+    // Transom to bow, side to side, inside the hull (the beam is 2.4 m).
+    assert!((lo.x + 3.0).abs() < 0.01 && hi.x > 2.9 && hi.x <= 3.0001, "{lo} {hi}");
+    assert!(hi.z > 1.15 && hi.z <= 1.2 && (lo.z + hi.z).abs() < 1e-3, "{lo} {hi}");
+    // The mast (9 cm square, at x = 0) rises through the cap's plane: its loop is dropped, so
+    // the cap covers its foot instead of leaving a hole around it.
+    let covers = |x: f32, z: f32| {
+        m.clip.indices.chunks_exact(3).any(|t| {
+            let [a, b, c] = [t[0], t[1], t[2]]
+                .map(|i| glam::Vec2::new(m.clip.vertices[i as usize].position[0], m.clip.vertices[i as usize].position[2]));
+            let p = glam::Vec2::new(x, z);
+            let s = [(a, b), (b, c), (c, a)].map(|(u, v)| (v - u).perp_dot(p - u));
+            s.iter().all(|&d| d >= 0.0) || s.iter().all(|&d| d <= 0.0)
+        })
+    };
+    assert!(covers(0.0, 0.0) && covers(-2.5, 0.9) && !covers(0.0, 1.3), "the cap covers the opening and no more");
+    assert_eq!(m.clip_report.to_string(), format!("automatic cap at y = 0.90 m, 1 loop, {triangles} triangles"));
+}
+
+#[test]
+fn the_clip_can_be_turned_off_or_read_from_a_file_in_model_units() {
+    let off = load("open-hull.glb", &ModelOptions { clip: ClipOption::None, ..Default::default() });
+    assert!(off.clip.indices.is_empty());
+    assert_eq!(off.clip_report.to_string(), "none (asked for)");
+    // The cap file is in the model's units (metres, 4 m long): it is placed as the model is.
+    let path = models().join("open-hull-cap.obj");
+    let file = load("open-hull.glb", &ModelOptions { clip: ClipOption::File(path.clone()), ..Default::default() });
+    let (lo, hi) = file.clip.bounds().unwrap();
+    assert!((lo.x + 3.0).abs() < 1e-4 && (hi.x - 3.0).abs() < 1e-4, "{lo} {hi}");
+    assert!((lo.y - OPEN_HULL_RIM).abs() < 1e-4 && (hi.y - OPEN_HULL_RIM).abs() < 1e-4, "{lo} {hi}");
+    assert!((hi.z - 1.2).abs() < 1e-3 && (lo.z + 1.2).abs() < 1e-3, "{lo} {hi}");
+    assert!(file.clip.textures.is_empty() && file.clip.parts.is_empty());
+    assert_eq!(file.clip_report, ClipReport::File { path: path.clone(), triangles: file.clip.triangle_count() });
+    // Scaled and turned with the model: the same cap at twice the scale is twice as long.
+    let scaled = load("open-hull.glb", &ModelOptions { clip: ClipOption::File(path), scale: Some(3.0), ..Default::default() });
+    let (lo, hi) = scaled.clip.bounds().unwrap();
+    assert!((hi.x - lo.x - 12.0).abs() < 1e-3, "{lo} {hi}");
+}
+
+#[test]
+fn a_scene_file_names_the_clip_relative_to_itself() {
+    let text = "[model]\npath = \"open-hull.glb\"\nclip = \"open-hull-cap.obj\"\n";
+    let spec = water_ssr_assets::parse_scene_str(text, &models()).unwrap();
+    let model = spec.model.unwrap();
+    assert_eq!(model.clip, Some(ClipOption::File(models().join("open-hull-cap.obj"))));
+    assert_eq!(model.options(Default::default()).clip, ClipOption::File(models().join("open-hull-cap.obj")));
+    for (value, clip) in [("auto", ClipOption::Auto), ("none", ClipOption::None)] {
+        let spec = water_ssr_assets::parse_scene_str(&format!("[model]\nclip = \"{value}\"\n"), &models()).unwrap();
+        assert_eq!(spec.model.unwrap().clip, Some(clip));
+    }
+    let spec = water_ssr_assets::parse_scene_str("[model]\npath = \"open-hull.glb\"\n", &models()).unwrap();
+    assert_eq!(spec.model.unwrap().options(Default::default()).clip, ClipOption::Auto, "automatic by default");
 }
 
 #[test]

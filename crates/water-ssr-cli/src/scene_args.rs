@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use water_ssr::{Camera, Scene, SsrSettings, WaterMeshKind};
-use water_ssr_assets::{load_model, load_scene_file, Limits, ModelOptions, SceneSpec, UpAxis};
+use water_ssr_assets::{load_model, load_scene_file, ClipOption, Limits, LoadedModel, ModelOptions, SceneSpec, UpAxis};
 
 use crate::args::{CameraArgs, SsrArgs};
 use crate::UsageError;
@@ -32,6 +32,12 @@ pub struct SceneArgs {
     /// The model's up axis [default: y, glTF's convention].
     #[arg(long, value_name = "y|z")]
     pub up: Option<UpAxis>,
+    /// What keeps water out of the model's open hull: auto (a cap across the hull just below
+    /// the lowest point of its rim; none for a closed model), none, or a mesh file (.gltf,
+    /// .glb, .obj) in the model's own units and axes, placed as the model is. Overrides the
+    /// scene file's [model] clip [default: auto].
+    #[arg(long, value_name = "auto|none|FILE")]
+    pub clip: Option<ClipOption>,
     /// Water mesh: projected (a grid per view, cells of --cell-pixels on screen) or fixed
     /// (the world-space grid of the scene's water.grid_resolution) [default: projected].
     #[arg(long, value_parser = parse_mesh, value_name = "projected|fixed")]
@@ -82,8 +88,10 @@ impl SceneArgs {
     /// Puts the `--model` (or the scene file's model) into `scene`, reporting the placement.
     fn load_model(&self, from_file: water_ssr_assets::ModelSpec, scene: &mut Scene) -> Result<(), UsageError> {
         let Some(path) = self.model.clone().or(from_file.path) else {
-            if self.scale.is_some() || self.up.is_some() {
-                return Err(UsageError("--scale and --up need a model: give --model FILE or a [model] path in the --scene file".into()));
+            if self.scale.is_some() || self.up.is_some() || self.clip.is_some() {
+                return Err(UsageError(
+                    "--scale, --up and --clip need a model: give --model FILE or a [model] path in the --scene file".into(),
+                ));
             }
             return Ok(());
         };
@@ -91,15 +99,14 @@ impl SceneArgs {
             scale: self.scale.or(from_file.scale),
             up: self.up.or(from_file.up),
             draft: from_file.draft,
+            clip: self.clip.clone().or(from_file.clip).unwrap_or_default(),
             limits: Limits::default(),
         };
         let model = load_model(&path, &options).map_err(|e| match (&self.model, &self.scene) {
             (None, Some(scene)) => UsageError(format!("{e} (the [model] of {})", scene.display())),
             _ => UsageError(e.to_string()),
         })?;
-        for w in &model.warnings {
-            eprintln!("warning: {}: {w}", path.display());
-        }
+        report_warnings(&path, &model);
         let s = model.stats;
         eprintln!(
             "model {}: {} triangles, {} vertices, {} part(s), {} base-colour texture(s)",
@@ -110,7 +117,22 @@ impl SceneArgs {
             s.textures
         );
         eprintln!("placement: {}", model.placement);
+        report_clip(&model);
         model.apply_to(scene);
         Ok(())
     }
+}
+
+/// Prints the model's load warnings on stderr, one line each, naming the model file.
+pub fn report_warnings(path: &std::path::Path, model: &LoadedModel) {
+    for w in &model.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+}
+
+/// Prints the water clip chosen on stderr (`warning:` first when openings were left
+/// uncapped).
+pub fn report_clip(model: &LoadedModel) {
+    let warning = if model.clip_report.is_warning() { "warning: " } else { "" };
+    eprintln!("{warning}water clip: {}", model.clip_report);
 }

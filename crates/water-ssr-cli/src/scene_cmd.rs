@@ -52,10 +52,9 @@ fn check(path: &std::path::Path) -> anyhow::Result<()> {
     let model = spec.model.unwrap_or_default();
     if let Some(model_path) = &model.path {
         let loaded = load_model(model_path, &model.options(Limits::default())).map_err(|e| UsageError(e.to_string()))?;
-        for w in &loaded.warnings {
-            eprintln!("warning: {}: {w}", model_path.display());
-        }
+        crate::scene_args::report_warnings(model_path, &loaded);
         println!("model {}: {} triangles; placement: {}", model_path.display(), loaded.stats.triangles, loaded.placement);
+        println!("water clip: {}", loaded.clip_report);
     }
     let w = &spec.scene.water;
     println!(

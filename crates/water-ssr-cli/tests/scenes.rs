@@ -144,7 +144,63 @@ fn models_report_their_placement_and_warnings() {
 
     let out = water_ssr(&["render", "--out", "/tmp/unused.png", "--scale", "2"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("--scale and --up need a model"), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--scale, --up and --clip need a model"), "{}", stderr(&out));
+}
+
+#[test]
+fn the_water_clip_chosen_is_printed_and_bad_clips_are_refused() {
+    let dir = std::env::temp_dir().join(format!("water-ssr-scenes-clip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = root().join("tests/data/models/open-hull.glb");
+    let file = dir.join("open-hull.toml");
+    std::fs::write(&file, format!("[model]\npath = {:?}\n", model.to_str().unwrap())).unwrap();
+    let out = water_ssr(&["scene", "--check", file.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("water clip: automatic cap at y = 0.90 m, 1 loop, "), "{stdout}");
+    // A closed model says so; an open stern that no cap can close is a warning.
+    let skiff = root().join("scenes/skiff-gltf.toml");
+    let out = water_ssr(&["scene", "--check", skiff.to_str().unwrap()]);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("water clip: none: the opening around"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let png = std::env::temp_dir().join(format!("water-ssr-clip-{}.png", std::process::id()));
+    let render = |clip: &str| {
+        water_ssr(&[
+            "render",
+            "--model",
+            model.to_str().unwrap(),
+            "--clip",
+            clip,
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--force",
+            "--out",
+            png.to_str().unwrap(),
+        ])
+    };
+    let out = render("none");
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).lines().any(|l| l == "water clip: none (asked for)"), "{}", stderr(&out));
+    let cap = root().join("tests/data/models/open-hull-cap.obj");
+    let out = render(cap.to_str().unwrap());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains(&format!("water clip: {} (", cap.display())), "{}", stderr(&out));
+    let _ = std::fs::remove_file(&png);
+    for (clip, says) in [
+        ("hull.fbx", "is not a water clip: use auto, none or the path of a .gltf, .glb or .obj mesh file"),
+        ("no-such-cap.obj", "(the water clip of "),
+    ] {
+        let out = render(clip);
+        assert_eq!(out.status.code(), Some(2), "{clip}: {}", stderr(&out));
+        assert!(stderr(&out).contains(says), "{clip}: {}", stderr(&out));
+    }
 }
 
 #[test]
