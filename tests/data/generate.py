@@ -305,7 +305,10 @@ def damaged_models():
     the part drawn with its colour factor alone."""
     corrupt = stripes_png()[:60]
     factor = {"baseColorFactor": [0.5, 0.25, 1.0, 1]}
-    write(os.path.join(DAMAGED, "corrupt-texture.gltf"), json.dumps(textured_triangle("data:image/png;base64," + base64.b64encode(corrupt).decode(), factor)))
+    # Two primitives use the broken image: it is warned about once.
+    doc = textured_triangle("data:image/png;base64," + base64.b64encode(corrupt).decode(), factor)
+    doc["meshes"][0]["primitives"].append(dict(doc["meshes"][0]["primitives"][0]))
+    write(os.path.join(DAMAGED, "corrupt-texture.gltf"), json.dumps(doc))
     write(os.path.join(DAMAGED, "missing-texture.gltf"), json.dumps(textured_triangle("no-such-image.png", factor)))
     obj_tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
     write(os.path.join(DAMAGED, "corrupt-texture.obj"), "mtllib corrupt-texture.mtl\n" + obj_tri + "usemtl broken\nf 1/1 2/2 3/3\n")

@@ -52,7 +52,7 @@ pub fn load(bytes: &[u8], base: &Path, limits: &Limits) -> Result<RawModel, Mode
             append_primitive(&mut raw, &prim, mesh.index(), *matrix, &buffers, &mut images, limits)?;
         }
     }
-    raw.textures = images.cache.len();
+    raw.textures = images.cache.values().filter(|t| t.is_some()).count();
     if raw.mesh.indices.is_empty() {
         let detail = match raw.warnings.first() {
             _ if instances.is_empty() => ": its scene has no node with a mesh".to_owned(),
@@ -257,20 +257,26 @@ fn load_buffers(doc: &gltf::Document, mut blob: Option<Vec<u8>>, base: &Path, li
     Ok(buffers)
 }
 
-/// Decoded images by index, decoded on first use.
+/// Decoded images by index, decoded on first use; `None` for an image that is missing or
+/// cannot be decoded (warned about once).
 struct Images<'a> {
     doc: &'a gltf::Document,
     buffers: &'a [Vec<u8>],
     base: &'a Path,
     limits: &'a Limits,
     budget: Budget,
-    cache: HashMap<usize, Arc<TextureImage>>,
+    cache: HashMap<usize, Option<Arc<TextureImage>>>,
 }
 
 impl Images<'_> {
-    fn get(&mut self, index: usize) -> Result<Arc<TextureImage>, ModelErrorKind> {
+    fn get(&mut self, index: usize, warnings: &mut Vec<String>) -> Result<Option<Arc<TextureImage>>, ModelErrorKind> {
         if !self.cache.contains_key(&index) {
-            let texture = self.decode(index)?;
+            let decoded = self.decode(index);
+            let texture = texture::warn_unless_limit(
+                decoded,
+                warnings,
+                "the parts using it are drawn without it (base colour factor and vertex colours only)",
+            )?;
             self.cache.insert(index, texture);
         }
         Ok(self.cache[&index].clone())
@@ -290,6 +296,10 @@ impl Images<'_> {
             }
             (None, Some(uri)) => read_uri(uri, self.base, self.limits, &what)?,
             (None, None) => return Err(invalid(&what, "has neither a uri nor a bufferView")),
+        };
+        let what = match &json.uri {
+            Some(uri) if !uri.starts_with("data:") => format!("{what} (`{uri}`)"),
+            _ => what,
         };
         texture::decode(&bytes, &what, self.limits, &mut self.budget)
     }
@@ -401,7 +411,7 @@ fn base_color_texture(
         gltf::texture::WrappingMode::MirroredRepeat => Wrap::Mirror,
         gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
     };
-    let image = images.get(info.texture().source().index())?;
+    let Some(image) = images.get(info.texture().source().index(), warnings)? else { return Ok(None) };
     Ok(Some((BoatTexture { image, wrap: [wrap(sampler.wrap_s()), wrap(sampler.wrap_t())] }, uvs)))
 }
 

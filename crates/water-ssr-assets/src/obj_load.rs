@@ -1,5 +1,6 @@
 //! Wavefront OBJ (with its MTL files when present) into a [`RawModel`]. A missing or broken
-//! MTL or diffuse texture file is a warning: the geometry is still usable.
+//! MTL or diffuse texture file is a warning: the geometry is still usable (a texture over
+//! the size limits is still refused).
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -139,13 +140,14 @@ impl Textures<'_> {
         let path = dir.join(name);
         if !self.cache.contains_key(&path) {
             let what = format!("the texture {} of material `{}`", path.display(), material.name);
+            let without = "the material's colour is used without it";
             let texture = match read_limited_as(&path, self.limits.max_file_bytes, what.clone()) {
-                Ok(bytes) => Some(texture::decode(&bytes, &what, self.limits, &mut self.budget)?),
+                Ok(bytes) => texture::warn_unless_limit(texture::decode(&bytes, &what, self.limits, &mut self.budget), warnings, without)?,
                 Err(ModelErrorKind::Read { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
-                    warnings.push(format!("{what} does not exist; the material's colour is used without it"));
+                    warnings.push(format!("{what} does not exist; {without}"));
                     None
                 }
-                Err(e) => return Err(e),
+                Err(e) => texture::warn_unless_limit(Err(e), warnings, without)?,
             };
             self.cache.insert(path.clone(), texture);
         }

@@ -10,6 +10,25 @@ use water_ssr::TextureImage;
 use crate::error::ModelErrorKind;
 use crate::Limits;
 
+/// What to do with an image that cannot be used: a damaged, missing or unreadable image is
+/// a warning (the parts using it are drawn untextured, their colour factors and vertex
+/// colours still applied); one over the size limits stays an error, since the limits bound
+/// what a file may make the program allocate, not damage. `Ok(None)` after warning.
+pub fn warn_unless_limit(
+    result: Result<Arc<TextureImage>, ModelErrorKind>,
+    warnings: &mut Vec<String>,
+    consequence: &str,
+) -> Result<Option<Arc<TextureImage>>, ModelErrorKind> {
+    match result {
+        Ok(image) => Ok(Some(image)),
+        Err(e @ (ModelErrorKind::TextureTooLarge { .. } | ModelErrorKind::FileTooLarge { .. })) => Err(e),
+        Err(e) => {
+            warnings.push(format!("{e}; {consequence}"));
+            Ok(None)
+        }
+    }
+}
+
 /// Pixels of textures decoded so far, against [`Limits::max_total_texture_pixels`].
 #[derive(Debug, Default)]
 pub struct Budget(u64);

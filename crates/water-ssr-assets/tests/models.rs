@@ -192,6 +192,36 @@ fn z_up_is_an_override_not_a_guess() {
     assert_eq!((wrong.placement.up, wrong.placement.up_given), (UpAxis::Y, false));
 }
 
+/// Missing and undecodable images (tests/data/damaged): each is warned about once, naming
+/// the image, and its parts are drawn untextured with their colour factor (0.5, 0.25, 1).
+#[test]
+fn missing_and_corrupt_textures_are_warnings_and_the_parts_are_drawn_untextured() {
+    let damaged = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/damaged");
+    let cases = [
+        (
+            "corrupt-texture.gltf",
+            2,
+            vec!["image 0: ", "; the parts using it are drawn without it (base colour factor and vertex colours only)"],
+        ),
+        ("missing-texture.gltf", 1, vec!["cannot read image 0 (", "no-such-image.png): ", "; the parts using it are drawn without it"]),
+        (
+            "corrupt-texture.obj",
+            1,
+            vec!["the texture ", "corrupt-texture.png of material `broken`: ", "; the material's colour is used without it"],
+        ),
+    ];
+    for (name, parts, says) in cases {
+        let m = load_model(&damaged.join(name), &ModelOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(m.warnings.len(), 1, "{name}: once per image: {:?}", m.warnings);
+        for s in says {
+            assert!(m.warnings[0].contains(s), "{name}: the warning should say `{s}`: {}", m.warnings[0]);
+        }
+        assert_eq!((m.stats.parts, m.stats.textures), (parts, 0), "{name}");
+        assert!(m.mesh.textures.is_empty() && m.mesh.draws().iter().all(|d| d.texture.is_none()), "{name}: drawn untextured");
+        assert!(m.mesh.vertices.iter().all(|v| v.color == [0.5, 0.25, 1.0]), "{name}: the colour factor still applies");
+    }
+}
+
 #[test]
 fn a_loaded_model_replaces_the_boat_and_its_clip() {
     let mut scene = water_ssr::Scene::default();

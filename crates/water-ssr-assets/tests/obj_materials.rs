@@ -1,11 +1,12 @@
-//! OBJ materials and textures as users meet them: a broken MTL file and a missing texture
-//! are warnings (the geometry still loads), a texture that is neither PNG nor JPEG is refused
-//! with the file named, and a JPEG texture decodes and is sampled like a PNG one. The files are written per test into Cargo's scratch folder; the images are
+//! OBJ materials and textures as users meet them: a broken MTL file, a missing texture and a
+//! texture that is neither PNG nor JPEG are warnings naming the file (the geometry still
+//! loads, the material's colour without the texture), and a JPEG texture decodes and is
+//! sampled like a PNG one. The files are written per test into Cargo's scratch folder; the images are
 //! encoded here with the `image` crate, so no binary test data is checked in.
 
 use std::path::{Path, PathBuf};
 
-use water_ssr_assets::{load_model, LoadedModel, ModelErrorKind, ModelOptions};
+use water_ssr_assets::{load_model, LoadedModel, ModelOptions};
 
 /// A folder of its own for each test.
 fn folder(name: &str) -> PathBuf {
@@ -114,9 +115,9 @@ fn a_missing_texture_is_a_warning_and_the_material_colour_is_kept() {
 }
 
 #[test]
-fn a_texture_that_is_neither_png_nor_jpeg_is_refused_naming_it() {
-    // Plain text, and a real image format the loader does not read (BMP): both refused, the
-    // message naming the OBJ file first, then the texture and its material.
+fn a_texture_that_is_neither_png_nor_jpeg_is_a_warning_naming_it() {
+    // Plain text, and a real image format the loader does not read (BMP): both warned about,
+    // naming the texture and its material, and the material's colour drawn without it.
     // A 2 x 2, 24-bit BMP written by hand (the loader has no BMP decoder, and enabling one
     // in the `image` crate for the test would give the loader one too).
     let mut bmp = Vec::new();
@@ -137,16 +138,16 @@ fn a_texture_that_is_neither_png_nor_jpeg_is_refused_naming_it() {
         let dir = folder(&format!("not_an_image_{name}"));
         std::fs::write(dir.join("paint.png"), &bytes).unwrap();
         write_mtl(&dir, "newmtl paint\nKd 1 1 1\nmap_Kd paint.png\n");
-        let obj = write_obj(&dir, Some("paint.mtl"));
-        let e = load_model(&obj, &ModelOptions::default()).err().unwrap_or_else(|| panic!("{name}: a non-image texture was accepted"));
-        let what = format!("the texture {} of material `paint`", dir.join("paint.png").display());
-        assert!(matches!(&e.kind, ModelErrorKind::Texture { what: w, .. } if *w == what), "{name}: {:?}", e.kind);
-        let msg = e.to_string();
-        assert!(msg.starts_with(&format!("{}: {what}: ", obj.display())) && !msg.contains('\n'), "{name}: {msg}");
+        let model = load(&write_obj(&dir, Some("paint.mtl")));
+        let what = format!("the texture {} of material `paint`: ", dir.join("paint.png").display());
+        assert_one_warning_saying(&model, &[&what, "; the material's colour is used without it"]);
         if name == "text" {
             // No image signature at all: the project's own sentence says so.
-            assert!(msg.ends_with("is not a PNG or JPEG image"), "{msg}");
+            assert_one_warning_saying(&model, &[&format!("{what}is not a PNG or JPEG image;")]);
         }
+        assert_eq!(model.stats.textures, 0, "{name}");
+        assert!(model.mesh.textures.is_empty() && model.mesh.parts.is_empty(), "{name}: drawn untextured");
+        assert!(colors(&model).iter().all(|c| *c == [1.0; 3]), "{name}: Kd alone");
     }
 }
 
