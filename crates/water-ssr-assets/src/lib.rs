@@ -13,6 +13,7 @@
 //! let mut scene = spec.scene.clone();
 //! let model = load_model("boat.glb".as_ref(), &ModelOptions::default())?;
 //! eprintln!("{}", model.placement);
+//! eprintln!("water clip: {}", model.clip_report);
 //! model.apply_to(&mut scene);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -32,16 +33,22 @@
 //!   picks a mip level: the two agree where the texture is magnified or near its own
 //!   resolution on screen; a strongly minified texture shows its mip average on the GPU and
 //!   the aliased base level in the reference.
-//! - A missing OBJ texture file is warned about once and its parts are drawn with `Kd` alone;
-//!   an image that cannot be decoded, a missing glTF image and an image over the [`Limits`]
-//!   are refused, naming the image. A textured part without texture coordinates is drawn
-//!   untextured, with a warning.
+//! - A texture image (glTF or OBJ) that is missing, unreadable or cannot be decoded is warned
+//!   about once, naming the image, and the parts using it are drawn untextured (base-colour
+//!   factor or `Kd`, times vertex colours); an image over the [`Limits`] is refused, naming
+//!   it. A textured part without texture coordinates is drawn untextured, with a warning.
 //! - Skins, morph targets and animations are ignored (the bind pose is drawn). Point and
 //!   line primitives are skipped with a warning. Of the glTF extensions a file may require,
 //!   only `KHR_texture_transform` is supported; the others are refused (Draco, meshopt,
 //!   quantization...).
-//! - A loaded model has no water clip (see [`water_ssr::Scene::water_clip`]): an open hull
-//!   shows water inside it. Close the hull's top in the model to avoid that.
+//! - The water clip ([`water_ssr::Scene::water_clip`], [`ClipOption`]) is by default the
+//!   hull's cross-section just below its rim, found from the mesh's open edges above the
+//!   water. An opening that reaches down to the water, or whose cross-section there is not
+//!   closed, gets no cap (reported as a warning); a hull modelled as a closed solid (walls
+//!   with thickness joined at the gunwale) has no open edges and gets no automatic cap even
+//!   if its inside reaches below the water; positions closer than 10⁻⁵ of the model's size
+//!   are welded, so a seam with a T-junction or a larger gap counts as an open edge. For
+//!   those, name a cap mesh ([`ClipOption::File`], in the model's own units and axes).
 //! - Sizes are bounded by [`Limits`], checked from the file's headers before the data are
 //!   allocated.
 
