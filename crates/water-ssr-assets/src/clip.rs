@@ -79,6 +79,9 @@ pub enum ClipReport {
     },
     /// Automatic, and the model has no opening above the water.
     Closed,
+    /// Automatic, and the model's openings above the water are not a hull's: no closed
+    /// cross-section surrounds them (a sail, a flag, an awning of one sheet).
+    NoHullOpening(usize),
     /// Automatic, and the model has openings but none could be capped; the reason.
     NotCapped(String),
     /// `none` was asked for.
@@ -108,6 +111,12 @@ impl fmt::Display for ClipReport {
                 write!(f, "automatic cap at {at}, {loops} loop{s}, {triangles} triangles")
             }
             Self::Closed => f.write_str("none (the model is closed above the water)"),
+            Self::NoHullOpening(n) => {
+                write!(
+                    f,
+                    "none (the model's {n} opening(s) above the water are not a hull's: sheets such as sails, with no hull around them)"
+                )
+            }
             Self::NotCapped(why) => {
                 write!(f, "none: {why}; water may show inside the hull (name a cap mesh: --clip FILE, or clip in the scene's [model])")
             }
@@ -132,20 +141,18 @@ pub fn auto_cap(mesh: &Mesh) -> (Mesh, ClipReport, Vec<String>) {
     if openings.is_empty() && holes.is_empty() {
         return (Mesh::default(), ClipReport::Closed, Vec::new());
     }
-    let mut problems: Vec<String> =
-        holes.iter().map(|c| format!("the opening around (x, z) = ({:.2}, {:.2}) m reaches down to the water", c.x, c.y)).collect();
+    let mut problems: Vec<String> = holes.iter().map(|&c| format!("the opening around {} reaches down to the water", place(c))).collect();
     let min_area = MIN_AREA_FRACTION * extent * extent;
     let below = BELOW_RIM_FRACTION * extent;
     let mut caps: Vec<(f32, Vec<Vec2>)> = Vec::new();
-    let mut slices = 0;
+    let (mut slices, mut sheets) = (0, 0);
     for opening in &openings {
         if caps.iter().any(|(_, ring)| inside(opening.centre, ring)) {
             continue;
         }
         let height = opening.lowest - below;
         if height <= 0.0 {
-            let c = opening.centre;
-            problems.push(format!("the opening around (x, z) = ({:.2}, {:.2}) m comes within {below:.3} m of the water", c.x, c.y));
+            problems.push(format!("the opening around {} comes within {below:.3} m of the water", place(opening.centre)));
             continue;
         }
         if slices == MAX_SLICES {
@@ -156,23 +163,36 @@ pub fn auto_cap(mesh: &Mesh) -> (Mesh, ClipReport, Vec<String>) {
         let section = welded.slice(height, step);
         let loops: Vec<Vec<Vec2>> = section.loops.into_iter().filter(|l| area(l).abs() > min_area).collect();
         let kept: Vec<Vec<Vec2>> = outermost(loops).into_iter().filter(|ring| opening.surrounded_by(ring)).collect();
-        if kept.is_empty() {
-            problems.push(if section.open > 0 {
-                format!("the hull's cross-section at y = {height:.2} m is not closed ({} open piece(s): a gap in its wall)", section.open)
-            } else {
-                format!("no closed cross-section surrounds the opening at y = {height:.2} m")
-            });
+        if kept.is_empty() && section.open > 0 {
+            problems.push(format!(
+                "the hull's cross-section at y = {height:.2} m is not closed ({} open piece(s): a gap in its wall)",
+                section.open
+            ));
+        } else if kept.is_empty() {
+            // Nothing at all around it below its edge: no water can be inside it.
+            sheets += 1;
         }
         caps.extend(kept.into_iter().map(|ring| (height, ring)));
     }
     let (cap, filled) = triangulate(&caps);
     if cap.indices.is_empty() {
-        let why = if problems.is_empty() { "the cross-section below the opening has no area".to_owned() } else { problems.join("; ") };
-        return (Mesh::default(), ClipReport::NotCapped(why), Vec::new());
+        let report = match (problems.is_empty(), caps.is_empty()) {
+            (true, true) => ClipReport::NoHullOpening(sheets),
+            (true, false) => ClipReport::NotCapped("the cross-section below the opening has no area".to_owned()),
+            (false, _) => ClipReport::NotCapped(problems.join("; ")),
+        };
+        return (Mesh::default(), report, Vec::new());
     }
     let (low, high) = caps.iter().fold((f32::MAX, f32::MIN), |(l, h), (y, _)| (l.min(*y), h.max(*y)));
     let report = ClipReport::Automatic { low, high, loops: filled, triangles: cap.triangle_count() };
     (cap, report, problems)
+}
+
+/// A point seen from above, for messages: `(x, z) = (1.00, 0.00) m` (never `-0.00`).
+fn place(p: Vec2) -> String {
+    // Rounded first, then +0 added, which turns -0 into +0.
+    let r = |v: f32| (v * 100.0).round() / 100.0 + 0.0;
+    format!("(x, z) = ({:.2}, {:.2}) m", r(p.x), r(p.y))
 }
 
 /// An opening: a connected set of boundary edges wholly above the water.
@@ -579,6 +599,29 @@ mod tests {
     }
 
     #[test]
+    fn a_closed_hull_with_a_sail_of_one_sheet_needs_no_cap() {
+        let rig = |m: &mut Mesh| {
+            m.cuboid(Vec3::new(-0.05, 0.8, -0.05), Vec3::new(0.05, 5.0, 0.05), GREY);
+            m.triangle(Vec3::new(0.1, 1.0, 0.0), Vec3::new(0.1, 4.5, 0.0), Vec3::new(2.5, 1.0, 0.0), GREY);
+        };
+        let closed = mesh(|m| {
+            m.cuboid(Vec3::new(-3.0, -0.5, -1.0), Vec3::new(3.0, 0.8, 1.0), GREY);
+            rig(m);
+        });
+        let (cap, report, uncapped) = auto_cap(&closed);
+        assert_eq!(report, ClipReport::NoHullOpening(1));
+        assert!(cap.indices.is_empty() && uncapped.is_empty() && !report.is_warning());
+        // Over an open hull, the sail is inside the hull's cap and not sliced on its own.
+        let open = mesh(|m| {
+            open_box(m, Vec3::new(-3.0, -0.5, -1.0), Vec3::new(3.0, 0.8, 1.0));
+            rig(m);
+        });
+        let (_, report, uncapped) = auto_cap(&open);
+        assert_eq!(automatic(&report).2, 1, "{report}");
+        assert!(uncapped.is_empty(), "{uncapped:?}");
+    }
+
+    #[test]
     fn a_closed_model_needs_no_cap() {
         let m = mesh(|m| {
             m.cuboid(Vec3::new(-3.0, -0.5, -1.0), Vec3::new(3.0, 0.8, 1.0), GREY);
@@ -595,11 +638,6 @@ mod tests {
     fn openings_that_cannot_be_capped_are_reported_without_a_panic() {
         let cases: Vec<(&str, Mesh, &str)> = vec![
             ("empty", Mesh::default(), "empty"),
-            (
-                "a lone sail",
-                mesh(|m| m.triangle(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 4.0, 0.0), Vec3::new(2.0, 1.0, 0.0), GREY)),
-                "no closed cross-section",
-            ),
             (
                 "a wall with a gap",
                 mesh(|m| {
