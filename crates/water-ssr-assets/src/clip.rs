@@ -8,7 +8,10 @@
 //! through. The mesh is sliced by the horizontal plane just below that opening's lowest
 //! point, the slice's segments are chained into closed loops, and of those the outermost that
 //! surround the opening are kept (a double-walled hull gives an outer and an inner loop, a
-//! mast or a seat loops inside: only the outer is kept) and triangulated.
+//! mast or a seat loops inside: only the outer is kept) and triangulated. A hull modelled as
+//! a closed solid (its walls' thickness joined at the gunwale) has no open edge: its inside is
+//! found as an inner loop of the cross-section just above the water, and capped just below the
+//! highest height at which the hull's outer loop still surrounds it ([`cavity_caps`]).
 //!
 //! Why that height works: a line of sight from above into the hull that reaches water below
 //! the cap's height crosses the cap's plane inside the hull's cross-section there, that is on
@@ -34,6 +37,10 @@ const MIN_AREA_FRACTION: f32 = 1e-6;
 /// Most openings sliced: each slice reads every triangle, so a model made of many open
 /// details is not sliced without end (openings inside a cap already made are not sliced).
 const MAX_SLICES: usize = 16;
+/// Most insides of a closed hull searched for their rim (the largest first).
+const MAX_CAVITIES: usize = 4;
+/// Bisection steps for the rim of a closed hull's inside: the model's height / 2^24.
+const RIM_SEARCH_STEPS: usize = 24;
 
 /// Which water clip a model gets.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -138,12 +145,9 @@ pub fn auto_cap(mesh: &Mesh) -> (Mesh, ClipReport, Vec<String>) {
     }
     let welded = Welded::new(mesh, step);
     let (openings, holes) = welded.openings();
-    if openings.is_empty() && holes.is_empty() {
-        return (Mesh::default(), ClipReport::Closed, Vec::new());
-    }
-    let mut problems: Vec<String> = holes.iter().map(|&c| format!("the opening around {} reaches down to the water", place(c))).collect();
     let min_area = MIN_AREA_FRACTION * extent * extent;
     let below = BELOW_RIM_FRACTION * extent;
+    let mut problems: Vec<String> = holes.iter().map(|&c| format!("the opening around {} reaches down to the water", place(c))).collect();
     let mut caps: Vec<(f32, Vec<Vec2>)> = Vec::new();
     let (mut slices, mut sheets) = (0, 0);
     for opening in &openings {
@@ -174,6 +178,14 @@ pub fn auto_cap(mesh: &Mesh) -> (Mesh, ClipReport, Vec<String>) {
         }
         caps.extend(kept.into_iter().map(|ring| (height, ring)));
     }
+    if caps.is_empty() && problems.is_empty() {
+        // No open edge of a hull, but the hull may be a closed solid whose inside is open to
+        // the sky.
+        caps = cavity_caps(&welded, step, min_area, below, hi.y);
+        if caps.is_empty() && openings.is_empty() {
+            return (Mesh::default(), ClipReport::Closed, Vec::new());
+        }
+    }
     let (cap, filled) = triangulate(&caps);
     if cap.indices.is_empty() {
         let report = match (problems.is_empty(), caps.is_empty()) {
@@ -186,6 +198,55 @@ pub fn auto_cap(mesh: &Mesh) -> (Mesh, ClipReport, Vec<String>) {
     let (low, high) = caps.iter().fold((f32::MAX, f32::MIN), |(l, h), (y, _)| (l.min(*y), h.max(*y)));
     let report = ClipReport::Automatic { low, high, loops: filled, triangles: cap.triangle_count() };
     (cap, report, problems)
+}
+
+/// Caps for a closed model whose inside is open to the sky: a hull modelled as a solid, its
+/// walls' thickness joined at the gunwale, has no open edge, but its cross-section just above
+/// the water has an inner loop (the inside of the walls) within the outer one. Each such
+/// inside is capped just below the highest height at which an outermost loop still surrounds
+/// it, that is the lowest point of the walls' top around it (found by bisection). An inside
+/// that is closed above (a room under a deck) gets a cap too, inside the solid, where no line
+/// of sight from outside reaches it: harmless.
+fn cavity_caps(welded: &Welded, step: f32, min_area: f32, below: f32, top: f32) -> Vec<(f32, Vec<Vec2>)> {
+    let low = below.min(0.5 * top);
+    if top <= low {
+        return Vec::new();
+    }
+    let sections = |h: f32| -> Vec<Vec<Vec2>> { welded.slice(h, step).loops.into_iter().filter(|l| area(l).abs() > min_area).collect() };
+    let at_water = sections(low);
+    let outer = outermost_indices(&at_water);
+    let mut insides: Vec<&Vec<Vec2>> = (0..at_water.len()).filter(|i| !outer.contains(i)).map(|i| &at_water[i]).collect();
+    insides.sort_by(|a, b| area(b).abs().total_cmp(&area(a).abs()));
+    let mut caps: Vec<(f32, Vec<Vec2>)> = Vec::new();
+    for inside_loop in insides.into_iter().take(MAX_CAVITIES) {
+        let Some(p) = point_inside(inside_loop) else { continue };
+        if caps.iter().any(|(_, ring)| inside(p, ring)) {
+            continue;
+        }
+        let surrounds = |h: f32| outermost(sections(h)).into_iter().find(|ring| inside(p, ring));
+        // Bisect between `low` (surrounded) and `top` for the highest height still surrounded.
+        let (mut a, mut b) = (low, top);
+        for _ in 0..RIM_SEARCH_STEPS {
+            let mid = 0.5 * (a + b);
+            if surrounds(mid).is_some() {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        let height = (a - below).max(low);
+        if let Some(ring) = surrounds(height) {
+            caps.push((height, ring));
+        }
+    }
+    caps
+}
+
+/// A point strictly inside the polygon `ring`: the centre of one of its ear-clipped triangles.
+fn point_inside(ring: &[Vec2]) -> Option<Vec2> {
+    let mut triangles: Vec<u32> = Vec::new();
+    earcut::Earcut::new().earcut(ring.iter().map(|p| [p.x, p.y]), &[] as &[u32], &mut triangles);
+    triangles.get(..3).map(|t| t.iter().map(|&i| ring[i as usize]).sum::<Vec2>() / 3.0)
 }
 
 /// A point seen from above, for messages: `(x, z) = (1.00, 0.00) m` (never `-0.00`).
@@ -411,11 +472,17 @@ fn inside(p: Vec2, ring: &[Vec2]) -> bool {
 /// The loops that no larger loop contains (by their first point; loops of one slice do not
 /// cross).
 fn outermost(mut loops: Vec<Vec<Vec2>>) -> Vec<Vec<Vec2>> {
-    loops.sort_by(|a, b| area(b).abs().total_cmp(&area(a).abs()));
+    outermost_indices(&loops).into_iter().map(|i| std::mem::take(&mut loops[i])).collect()
+}
+
+/// Indices of [`outermost`]'s loops in `loops`.
+fn outermost_indices(loops: &[Vec<Vec2>]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..loops.len()).collect();
+    order.sort_by(|&a, &b| area(&loops[b]).abs().total_cmp(&area(&loops[a]).abs()));
     let bounds: Vec<(Vec2, Vec2)> =
         loops.iter().map(|l| l.iter().fold((Vec2::MAX, Vec2::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)))).collect();
     let mut kept: Vec<usize> = Vec::new();
-    for i in 0..loops.len() {
+    for i in order {
         let p = loops[i][0];
         let contained = kept.iter().any(|&k| {
             let (lo, hi) = bounds[k];
@@ -425,7 +492,7 @@ fn outermost(mut loops: Vec<Vec<Vec2>>) -> Vec<Vec<Vec2>> {
             kept.push(i);
         }
     }
-    kept.into_iter().map(|i| std::mem::take(&mut loops[i])).collect()
+    kept
 }
 
 /// The cap mesh: each loop filled at its height, facing up; and how many loops gave
@@ -619,6 +686,60 @@ mod tests {
         let (_, report, uncapped) = auto_cap(&open);
         assert_eq!(automatic(&report).2, 1, "{report}");
         assert!(uncapped.is_empty(), "{uncapped:?}");
+    }
+
+    /// A hull as a closed solid: outer and inner walls (each an open box) joined by a flat
+    /// gunwale at y = 0.8, so that no edge is open; its inside reaches down to y = -0.4.
+    fn solid_bowl(m: &mut Mesh) {
+        let (o0, o1) = (Vec3::new(-3.0, -0.5, -1.0), Vec3::new(3.0, 0.8, 1.0));
+        let (i0, i1) = (Vec3::new(-2.9, -0.4, -0.9), Vec3::new(2.9, 0.8, 0.9));
+        open_box(m, o0, o1);
+        open_box(m, i0, i1);
+        let outer = [Vec2::new(o0.x, o0.z), Vec2::new(o1.x, o0.z), Vec2::new(o1.x, o1.z), Vec2::new(o0.x, o1.z)];
+        let inner = [Vec2::new(i0.x, i0.z), Vec2::new(i1.x, i0.z), Vec2::new(i1.x, i1.z), Vec2::new(i0.x, i1.z)];
+        let at = |p: Vec2| Vec3::new(p.x, 0.8, p.y);
+        for k in 0..4 {
+            let n = (k + 1) % 4;
+            m.quad(at(outer[k]), at(outer[n]), at(inner[n]), at(inner[k]), GREY);
+        }
+    }
+
+    #[test]
+    fn a_closed_solid_hull_open_to_the_sky_is_capped_below_its_gunwale() {
+        for sail in [false, true] {
+            let m = mesh(|m| {
+                solid_bowl(m);
+                if sail {
+                    m.triangle(Vec3::new(0.1, 1.0, 0.0), Vec3::new(0.1, 4.5, 0.0), Vec3::new(2.5, 1.0, 0.0), GREY);
+                }
+            });
+            let (cap, report, uncapped) = auto_cap(&m);
+            let (low, high, loops) = automatic(&report);
+            let height = if sail { 4.5 + 0.5 } else { 1.3 };
+            let below = BELOW_RIM_FRACTION * 6.0f32.max(height);
+            assert_eq!(loops, 1, "sail={sail}: {report}");
+            assert!((low - (0.8 - below)).abs() < 1e-3 && low == high, "sail={sail}: {low}, expected {}", 0.8 - below);
+            assert!((cap_area(&cap) - 12.0).abs() < 1e-3, "sail={sail}: the outer wall's section: {}", cap_area(&cap));
+            assert!(uncapped.is_empty(), "{uncapped:?}");
+        }
+    }
+
+    /// The built-in boat's own mesh, whose hand-made cap is its opening at gunwale height:
+    /// the automatic cap (from its foredeck's open edge, just below it) covers the same area
+    /// within 1%. Its transom meets the hull with T-junctions, whose open edges run down to the
+    /// keel: reported, not capped.
+    #[test]
+    fn the_built_in_boat_gets_an_automatic_cap_like_its_hand_made_one() {
+        let (boat, hand_made) = water_ssr::scene::boat::default_boat();
+        let (cap, report, uncapped) = auto_cap(&boat);
+        let (low, _, loops) = automatic(&report);
+        let (area, hand_area) = (cap_area(&cap), cap_area(&hand_made));
+        assert_eq!(loops, 1, "{report}");
+        assert!((area - hand_area).abs() < 0.01 * hand_area, "{area} vs the hand-made {hand_area}");
+        let hand_low = hand_made.bounds().unwrap().0.y;
+        assert!(low < hand_low && low > hand_low - 0.05, "{low} vs the gunwale's lowest {hand_low}");
+        assert_eq!(uncapped.len(), 1, "{uncapped:?}");
+        assert!(uncapped[0].contains("(x, z) = (-3.00, 0.00) m reaches down to the water"), "{}", uncapped[0]);
     }
 
     #[test]

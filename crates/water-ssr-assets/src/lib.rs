@@ -43,12 +43,14 @@
 //!   quantization...).
 //! - The water clip ([`water_ssr::Scene::water_clip`], [`ClipOption`]) is by default the
 //!   hull's cross-section just below its rim, found from the mesh's open edges above the
-//!   water. An opening that reaches down to the water, or whose cross-section there is not
-//!   closed, gets no cap (reported as a warning); a hull modelled as a closed solid (walls
-//!   with thickness joined at the gunwale) has no open edges and gets no automatic cap even
-//!   if its inside reaches below the water; positions closer than 10⁻⁵ of the model's size
-//!   are welded, so a seam with a T-junction or a larger gap counts as an open edge. For
-//!   those, name a cap mesh ([`ClipOption::File`], in the model's own units and axes).
+//!   water, or, for a hull modelled as a closed solid, from the inside of its walls in the
+//!   cross-section just above the water. An opening that reaches down to the water, or whose
+//!   cross-section there is not closed, gets no cap (reported as a warning). Positions closer
+//!   than 10⁻⁵ of the model's size are welded, so a seam with a T-junction or a wider gap is
+//!   an open edge: one running down to the water is reported, and where it cuts the rim's
+//!   cross-section no cap is made. For those, name a cap mesh ([`ClipOption::File`], in the
+//!   model's own units and axes). Openings with nothing around them (a sail of one sheet)
+//!   need no cap.
 //! - Sizes are bounded by [`Limits`], checked from the file's headers before the data are
 //!   allocated.
 
