@@ -38,9 +38,10 @@ const MIN_AREA_FRACTION: f32 = 1e-6;
 /// details is not sliced without end (openings inside a cap already made are not sliced).
 const MAX_SLICES: usize = 16;
 /// Most insides of a closed hull searched for their rim (the largest first).
-const MAX_CAVITIES: usize = 4;
-/// Bisection steps for the rim of a closed hull's inside: the model's height / 2^24.
-const RIM_SEARCH_STEPS: usize = 24;
+const MAX_CAVITIES: usize = 2;
+/// Bisection steps for the rim of a closed hull's inside: to the model's height / 2^16
+/// (0.02 mm on a 1.5 m tall boat), each step one slice of the whole mesh.
+const RIM_SEARCH_STEPS: usize = 16;
 
 /// Which water clip a model gets.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -358,14 +359,17 @@ impl Welded {
         let above = |v: u32| self.positions[v as usize].y > height;
         let mut segments: Vec<[Edge; 2]> = Vec::new();
         for t in &self.triangles {
-            let crossing: Vec<Edge> = [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]
-                .into_iter()
-                .filter(|&(a, b)| above(a) != above(b))
-                .map(|(a, b)| edge(a, b))
-                .collect();
-            if let [e0, e1] = crossing[..] {
-                segments.push([e0, e1]);
-            }
+            let [a, b, c] = t.map(above);
+            // A triangle with a vertex on each side crosses the plane on two of its edges: the
+            // two leaving the vertex alone on its side.
+            let alone = match (a == b, b == c) {
+                (true, true) => continue,
+                (true, false) => 2,
+                (false, true) => 0,
+                (false, false) => 1,
+            };
+            let (v, o1, o2) = (t[alone], t[(alone + 1) % 3], t[(alone + 2) % 3]);
+            segments.push([edge(v, o1), edge(v, o2)]);
         }
         let point = |(a, b): Edge| {
             let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
