@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use water_ssr::scene::BoatMaterial;
 use water_ssr::{
-    Camera, HitValidation, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind,
-    WaterSettings, Wave,
+    Camera, Fallback, HitValidation, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution,
+    WaterMeshKind, WaterSettings, Wave,
 };
 
 use crate::error::{SceneFileError, SceneFileErrorKind};
@@ -190,6 +190,33 @@ struct SsrFile {
     max_iterations: Option<u32>,
     hiz_start_steps: Option<u32>,
     validation: Option<bool>,
+    fallback: Option<FallbackFile>,
+}
+
+/// `ssr.fallback`: what fills the reflection where the trace has no answer.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum FallbackFile {
+    None,
+    Planar,
+}
+
+impl From<FallbackFile> for Fallback {
+    fn from(f: FallbackFile) -> Self {
+        match f {
+            FallbackFile::None => Fallback::None,
+            FallbackFile::Planar => Fallback::Planar,
+        }
+    }
+}
+
+impl From<Fallback> for FallbackFile {
+    fn from(f: Fallback) -> Self {
+        match f {
+            Fallback::None => FallbackFile::None,
+            Fallback::Planar => FallbackFile::Planar,
+        }
+    }
 }
 
 /// `ssr.resolution`: rays per pixel.
@@ -527,6 +554,8 @@ impl Table<SsrSettings> for SsrFile {
                 Some(false) => HitValidation::off(),
                 None => d.validation,
             },
+            fallback: self.fallback.map_or(d.fallback, Fallback::from),
+            planar: d.planar,
         }
     }
     fn stating(r: &SsrSettings) -> Self {
@@ -546,6 +575,7 @@ impl Table<SsrSettings> for SsrFile {
             max_iterations: Some(r.max_iterations),
             hiz_start_steps: Some(r.hiz_start_steps),
             validation: Some(r.validation != HitValidation::off()),
+            fallback: Some(r.fallback.into()),
         }
     }
 }
@@ -647,6 +677,7 @@ const COMMENTS: &[(&str, &str)] = &[
     ("ssr.jitter", "dda: per-pixel start offset, fraction of the stride, 0..1"),
     ("ssr.max_iterations", "dda/hiz: loop iterations per ray, 1..8192"),
     ("ssr.hiz_start_steps", "hiz: single-texel steps before the traversal, 0..16"),
+    ("ssr.fallback", "where the trace has no answer: \"none\" (the sky) or \"planar\" (a mirrored render of the boat)"),
     ("ssr.validation", "hit validation (off-screen, background, back-face, confidence, fades)"),
 ];
 

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use glam::Vec3;
-use water_ssr::{Camera, HitValidation, SsrSettings, TraceMethod, TraceResolution};
+use water_ssr::{Camera, Fallback, HitValidation, PlanarSettings, SsrSettings, TraceMethod, TraceResolution};
 
 /// Parses `x,y,z`.
 pub fn parse_vec3(s: &str) -> Result<Vec3, String> {
@@ -64,6 +64,14 @@ pub fn parse_resolution(s: &str) -> Result<TraceResolution, String> {
     })
 }
 
+/// Parses a fallback name.
+pub fn parse_fallback(s: &str) -> Result<Fallback, String> {
+    Fallback::from_name(s).ok_or_else(|| {
+        let known: Vec<&str> = Fallback::ALL.iter().map(|f| f.name()).collect();
+        format!("unknown fallback `{s}`; known: {}", known.join(", "))
+    })
+}
+
 /// SSR tracing options; unset ones keep the defaults.
 #[derive(Args, Debug, Clone)]
 pub struct SsrArgs {
@@ -115,6 +123,18 @@ pub struct SsrArgs {
     /// Turn the binary-search refinement off.
     #[arg(long)]
     pub no_refine: bool,
+    /// What fills the reflection where the trace has no answer: none (the sky) or planar (a
+    /// mirrored, reduced-resolution render of the boat, read along each reflected ray)
+    /// [default: none].
+    #[arg(long, value_parser = parse_fallback, value_name = "none|planar")]
+    pub fallback: Option<Fallback>,
+    /// planar: probe resolution as a fraction of the output's per axis, 0.125..1 [default: 1].
+    #[arg(long, allow_negative_numbers = true)]
+    pub probe_scale: Option<f32>,
+    /// planar: how far the probe's frustum reaches past each screen edge, as a fraction of
+    /// the screen's half-size, 0..2 [default: 0.25].
+    #[arg(long, allow_negative_numbers = true)]
+    pub probe_margin: Option<f32>,
 }
 
 impl SsrArgs {
@@ -140,6 +160,12 @@ impl SsrArgs {
             refine: d.refine && !self.no_refine,
             refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
             refine_bias: self.refine_bias.unwrap_or(d.refine_bias),
+            fallback: self.fallback.unwrap_or(d.fallback),
+            planar: PlanarSettings {
+                scale: self.probe_scale.unwrap_or(d.planar.scale),
+                margin: self.probe_margin.unwrap_or(d.planar.margin),
+                ..d.planar
+            },
         };
         s.validate()?;
         Ok(s)

@@ -39,6 +39,6 @@ pub mod trace;
 pub mod triangles;
 pub mod water;
 
-pub use metrics::{compare, Comparison, GpuFrame, HitClass, Metrics, MetricsConfig, MetricsError};
+pub use metrics::{compare, fallback_effect, Comparison, FallbackEffect, GpuFrame, HitClass, Metrics, MetricsConfig, MetricsError};
 pub use suite::{Case, Suite, SuiteError};
 pub use trace::{render, HitVisibility, Pixel, PixelKind, ReferenceImage, RenderError};

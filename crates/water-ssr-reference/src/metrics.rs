@@ -215,6 +215,35 @@ struct MissCounts {
     unsampled: usize,
 }
 
+/// What a fallback changed, from the same frame judged without it and with it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct FallbackEffect {
+    /// True hits that the frame without the fallback missed or placed wrongly and whose hit
+    /// point no screen-space tracer can find (off screen, hidden, unsampled).
+    pub unavoidable_misses: usize,
+    /// Those of them that the fallback made right hits.
+    pub filled: usize,
+    /// Pixels right without the fallback (a right hit or both sky) that it made wrong (a
+    /// false hit, a wrong distance or a miss).
+    pub made_wrong: usize,
+}
+
+/// Compares `without` and `with`, the same frame judged against `reference` without and with
+/// a fallback, pixel by pixel.
+pub fn fallback_effect(reference: &ReferenceImage, without: &Comparison, with: &Comparison) -> FallbackEffect {
+    let mut effect = FallbackEffect::default();
+    for ((px, &before), &after) in reference.pixels.iter().zip(&without.classes).zip(&with.classes) {
+        let unavoidable = px.hit_visibility.is_some_and(|v| v != HitVisibility::OnScreen);
+        if unavoidable && matches!(before, HitClass::Missed | HitClass::WrongDistance) {
+            effect.unavoidable_misses += 1;
+            effect.filled += usize::from(after == HitClass::Hit);
+        }
+        let right = |c: HitClass| matches!(c, HitClass::Hit | HitClass::BothSky);
+        effect.made_wrong += usize::from(right(before) && !right(after) && after != HitClass::Outside);
+    }
+    effect
+}
+
 fn explain_misses(reference: &ReferenceImage, classes: &[HitClass]) -> MissCounts {
     let mut counts = MissCounts::default();
     for (px, class) in reference.pixels.iter().zip(classes) {

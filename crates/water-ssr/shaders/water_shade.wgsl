@@ -4,12 +4,15 @@
 // (I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient, and the reflection: the scene colour
 // at the trace's hit UV weighted by its confidence, the sky cube along the reflected ray for
 // the rest: confidence x SSR + (1 - confidence) x sky. The reflection is weighted by Schlick's
-// Fresnel term or by the constant reflectivity. Needs common.wgsl, fullscreen.wgsl and
-// gerstner.wgsl.
+// Fresnel term or by the constant reflectivity. With the planar fallback on, what the trace
+// leaves uncovered (1 - its weight) shows the planar probe along the reflected ray, and the
+// sky only what both leave (docs/method.md, "The planar fallback"). Needs common.wgsl,
+// fullscreen.wgsl, gerstner.wgsl and planar.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> light: Light;
 @group(0) @binding(2) var<uniform> water: Water;
+@group(0) @binding(3) var<uniform> probe: Probe;
 
 @group(1) @binding(0) var surface_position: texture_2d<f32>;
 @group(1) @binding(1) var surface_normal: texture_2d<f32>;
@@ -19,10 +22,18 @@
 @group(1) @binding(5) var scene_depth: texture_depth_2d;
 @group(1) @binding(6) var sky_cube: texture_cube<f32>;
 @group(1) @binding(7) var linear_sampler: sampler;
+// The planar probe: premultiplied colour (a: coverage) and depth; 1x1 stand-ins when off.
+@group(1) @binding(8) var probe_color: texture_2d<f32>;
+@group(1) @binding(9) var probe_depth: texture_depth_2d;
+
+// The trace's hit and the probe's are the same point when their distances along the ray
+// differ by less than x metres plus y times the distance.
+const PROBE_SAME_POINT: vec2<f32> = vec2<f32>(0.1, 0.05);
 
 struct Shaded {
     color: vec3<f32>,
-    // rgb: SSR colour premultiplied by its weight; a: the weight (0 on a miss).
+    // rgb: the reflected colour (SSR, then the probe under what SSR leaves) premultiplied by
+    // its weight; a: the weight (0 where neither found anything).
     reflection: vec4<f32>,
     // x: visible water (not covered by the scene); y: hit distance; z: depth fetches; w: 1.
     aux: vec4<f32>,
@@ -54,6 +65,24 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
         // coverage at the (linearly filtered) hit: composite it over the sky.
         out.reflection = textureSampleLevel(scene_color, linear_sampler, hit.xy, 0.0) * hit.z;
         out.aux.y = hit.w;
+    }
+    // The probe fills what the trace leaves: a miss, a doubtful hit, a hit's partial coverage
+    // (nothing where the trace's weight is 1). The test is on the uniform alone: with a
+    // per-pixel condition around the lookup's loop, llvmpipe (LLVM 15) crashed compiling or
+    // running the shader.
+    if probe_on() {
+        let p = probe_reflection(world, n, r, camera.eye.xyz);
+        // Where both find the same point, the probe's colour is the right one: it was shaded
+        // seen from the mirrored eye, where the reflected rays come from, while the scene
+        // colour the trace reads was shaded for the camera (the specular differs).
+        if out.reflection.a > 0.0 && p.color.a > 0.0 && abs(p.distance - hit.w) < PROBE_SAME_POINT.x + PROBE_SAME_POINT.y * hit.w {
+            out.reflection = p.color * hit.z;
+        }
+        let share = (1.0 - out.reflection.a) * p.color.a;
+        if share > out.reflection.a {
+            out.aux.y = p.distance;
+        }
+        out.reflection += (1.0 - out.reflection.a) * p.color;
     }
     out.aux.z = textureLoad(ssr_fetches, texel, 0).x;
     let reflected = out.reflection.rgb + (1.0 - out.reflection.a) * sky;

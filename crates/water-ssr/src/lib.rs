@@ -14,6 +14,7 @@
 //! ```no_run
 //! use water_ssr::passes::{WaterFrame, WaterInputs, WaterPass, WaterTargets};
 //! use water_ssr::{Camera, SkySettings, SsrSettings, SunSettings, WaterSettings};
+//! use water_ssr::uniforms::ProbeUniform;
 //!
 //! # #[allow(clippy::too_many_arguments)]
 //! fn draw_water(
@@ -40,11 +41,12 @@
 //!         scene_normal: None, // camera-facing normals, if you have them, for the back-face test
 //!         clip_depth: None,
 //!         environment: my_sky_cube,
+//!         probe: None,
 //!     };
 //!     let bindings = pass.bind(device, &inputs);
 //!     // Every frame:
 //!     let (sun, sky, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
-//!     pass.prepare(device, queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr });
+//!     pass.prepare(device, queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr, probe: &ProbeUniform::off() });
 //!     let targets = WaterTargets { color: frame, depth: frame_depth, debug: None };
 //!     pass.record(encoder, &bindings, &targets, Default::default());
 //! }
@@ -74,6 +76,7 @@ pub use offscreen::{Offscreen, OFFSCREEN_FORMAT};
 pub use renderer::{FrameInput, FramePass, Renderer, RendererConfig, PASS_NAMES};
 pub use scene::{BoatTexture, Mesh, MeshPart, Scene, TextureImage, Vertex, Wrap};
 pub use settings::{
-    HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind, WaterSettings, Wave, MAX_WAVES,
+    Fallback, HitValidation, PlanarSettings, ProbeLookup, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution,
+    WaterMeshKind, WaterSettings, Wave, MAX_WAVES,
 };
 pub use timing::PassTimings;

@@ -1,13 +1,16 @@
-//! The boat scene's frame: boat, clip cap, sky, water surface, depth pyramid, trace, water
-//! shading and the boat again, recorded in data-flow order into one encoder
+//! The boat scene's frame: boat, clip cap, planar probe, sky, water surface, depth pyramid,
+//! trace, water shading and the boat again, recorded in data-flow order into one encoder
 //! (`docs/method.md`, "Passes").
 
 use crate::camera::Camera;
 use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
-use crate::passes::{BoatPass, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
+use crate::passes::{
+    BoatPass, PlanarProbePass, ProbeFrame, ProbeTargets, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass,
+    WaterTargets, WaterTimestamps,
+};
 use crate::scene::{MeshView, Scene};
-use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
+use crate::settings::{Fallback, SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::SceneTargets;
 use crate::timing::{FrameProfiler, PassTimings};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
@@ -19,6 +22,8 @@ pub enum FramePass {
     Boat,
     /// The hull's water-clip cap.
     Clip,
+    /// The planar reflection probe (only cleared unless the fallback is planar).
+    Probe,
     /// The sky into the output.
     Sky,
     /// The water mesh into position, normal and depth.
@@ -40,9 +45,10 @@ pub enum FramePass {
 
 impl FramePass {
     /// Every pass, in recording order.
-    pub const ALL: [FramePass; 10] = [
+    pub const ALL: [FramePass; 11] = [
         FramePass::Boat,
         FramePass::Clip,
+        FramePass::Probe,
         FramePass::Sky,
         FramePass::WaterSurface,
         FramePass::Pyramid,
@@ -63,6 +69,7 @@ impl FramePass {
         match self {
             FramePass::Boat => "boat",
             FramePass::Clip => "clip",
+            FramePass::Probe => "probe",
             FramePass::Sky => "sky",
             FramePass::WaterSurface => "water surface",
             FramePass::Pyramid => "pyramid",
@@ -116,6 +123,8 @@ pub struct Renderer {
     ssr: SsrSettings,
     targets: SceneTargets,
     boat: BoatPass,
+    probe: PlanarProbePass,
+    probe_targets: ProbeTargets,
     sky: SkyPass,
     water: WaterPass,
     water_bindings: WaterBindings,
@@ -133,11 +142,13 @@ impl Renderer {
         let (device, queue) = (ctx.device.clone(), ctx.queue.clone());
         let targets = SceneTargets::new(&device, config.size, config.debug_outputs)?;
         let boat = BoatPass::new(&device, &queue, &scene.boat, &scene.water_clip, config.output_format);
+        let probe = PlanarProbePass::new(&device, &boat);
+        let probe_targets = ProbeTargets::new(&device, config.size, &ssr.planar);
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
         let water = WaterPass::new(&device, &queue, config.output_format);
-        let water_bindings = bind_water(&device, &water, &targets, &sky);
+        let water_bindings = bind_water(&device, &water, &targets, &sky, &probe_targets);
         let profiler = FrameProfiler::new(&device);
-        Ok(Self { device, queue, config, scene, ssr, targets, boat, sky, water, water_bindings, profiler })
+        Ok(Self { device, queue, config, scene, ssr, targets, boat, probe, probe_targets, sky, water, water_bindings, profiler })
     }
 
     /// Recreates the size-dependent targets (dropping the old ones); a zero size is refused
@@ -147,7 +158,8 @@ impl Renderer {
             return Ok(());
         }
         self.targets = SceneTargets::new(&self.device, size, self.config.debug_outputs)?;
-        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky);
+        self.probe_targets = ProbeTargets::new(&self.device, size, &self.ssr.planar);
+        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.probe_targets);
         self.config.size = size;
         Ok(())
     }
@@ -170,6 +182,10 @@ impl Renderer {
     /// Replaces the SSR settings after validating them.
     pub fn set_ssr(&mut self, ssr: SsrSettings) -> Result<(), SettingsError> {
         ssr.validate()?;
+        if (ssr.planar.scale, ssr.planar.margin) != (self.ssr.planar.scale, self.ssr.planar.margin) {
+            self.probe_targets = ProbeTargets::new(&self.device, self.config.size, &ssr.planar);
+            self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.probe_targets);
+        }
         self.ssr = ssr;
         Ok(())
     }
@@ -187,7 +203,7 @@ impl Renderer {
         sun.validate()?;
         sky.validate()?;
         self.sky.set_sky(&self.device, &self.queue, &sky, &sun);
-        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky);
+        self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.probe_targets);
         self.scene.sun = sun;
         self.scene.sky = sky;
         Ok(())
@@ -196,6 +212,11 @@ impl Renderer {
     /// The intermediate and debug targets of the last frame.
     pub fn targets(&self) -> &SceneTargets {
         &self.targets
+    }
+
+    /// The planar probe's targets of the last frame (cleared unless the fallback is planar).
+    pub fn probe_targets(&self) -> &ProbeTargets {
+        &self.probe_targets
     }
 
     /// The water pass's size-dependent targets of the last frame: surface position and
@@ -215,6 +236,18 @@ impl Renderer {
         let model = scene.boat_transform_on(frame.time, &|xz| mesh.cell_at(xz));
         self.boat.prepare(&self.queue, &camera, &light, &BoatUniform::new(model, &frame.camera, &scene.material, None));
         self.sky.prepare(&self.queue, &camera);
+        let probe = self.probe.prepare(
+            &self.queue,
+            &ProbeFrame {
+                camera: &frame.camera,
+                size: (w, h),
+                model,
+                bounds: scene.boat.bounds(),
+                material: &scene.material,
+                light: &light,
+                ssr: &self.ssr,
+            },
+        );
         self.water.prepare(
             &self.device,
             &self.queue,
@@ -227,13 +260,15 @@ impl Renderer {
                 sun: &scene.sun,
                 sky: &scene.sky,
                 ssr: &self.ssr,
+                probe: &probe,
             },
         );
 
-        // boat -> scene colour, normal, depth; cap -> clip depth; sky -> output;
+        // boat -> scene colour, normal, depth; cap -> clip depth; mirrored boat -> probe;
+        // sky -> output;
         // water surface -> position, normal, depth; scene depth -> pyramid;
         // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample -> retrace);
-        // (hit texture, scene colour, sky) -> water shading -> output; boat -> output.
+        // (hit texture, scene colour, probe, sky) -> water shading -> output; boat -> output.
         let t = &self.targets;
         let profiler = &self.profiler;
         let q = |p: FramePass, encoder: &mut wgpu::CommandEncoder| profiler.begin(p.name(), encoder);
@@ -249,6 +284,10 @@ impl Renderer {
         profiler.end(encoder, query);
         let query = q(FramePass::Clip, encoder);
         self.boat.record_clip(encoder, &t.clip_depth.view, query.render_pass_timestamp_writes());
+        profiler.end(encoder, query);
+        let query = q(FramePass::Probe, encoder);
+        let probe_on = self.ssr.fallback == Fallback::Planar;
+        self.probe.record(encoder, &self.boat, &self.probe_targets, probe_on, query.render_pass_timestamp_writes());
         profiler.end(encoder, query);
         let query = q(FramePass::Sky, encoder);
         self.sky.record(encoder, output, query.render_pass_timestamp_writes());
@@ -304,7 +343,7 @@ impl Renderer {
     }
 }
 
-fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, sky: &SkyPass) -> WaterBindings {
+fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, sky: &SkyPass, probe: &ProbeTargets) -> WaterBindings {
     water.bind(
         device,
         &WaterInputs {
@@ -314,6 +353,7 @@ fn bind_water(device: &wgpu::Device, water: &WaterPass, targets: &SceneTargets, 
             scene_normal: Some(&targets.scene_normal.view),
             clip_depth: Some(&targets.clip_depth.view),
             environment: sky.cube_view(),
+            probe: Some((&probe.color.view, &probe.depth.view)),
         },
     )
 }

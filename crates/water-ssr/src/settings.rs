@@ -204,6 +204,111 @@ impl HitValidation {
     }
 }
 
+/// What fills the reflection where the trace has no answer (`docs/method.md`, "The planar
+/// fallback").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Fallback {
+    /// Nothing: the sky shows wherever the trace missed or was unsure.
+    #[default]
+    None,
+    /// A planar reflection probe: the boat drawn mirrored about the mean water plane at
+    /// reduced resolution, sampled along each reflected ray where the trace's confidence is
+    /// below 1. Cost: one more boat pass at [`PlanarSettings::scale`] and up to
+    /// [`PlanarSettings::steps`] probe-depth fetches on the water pixels whose ray meets the
+    /// mirrored boat's bounding box.
+    Planar,
+}
+
+impl Fallback {
+    /// Every fallback, default first.
+    pub const ALL: [Fallback; 2] = [Fallback::None, Fallback::Planar];
+
+    /// Name on command lines, in scene files and in results.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fallback::None => "none",
+            Fallback::Planar => "planar",
+        }
+    }
+
+    /// The fallback called `name` (see [`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// How the planar probe is read for a water pixel (`docs/method.md`, "The planar fallback").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ProbeLookup {
+    /// March the reflected ray, mirrored, against the probe's depth: the probe texel is the
+    /// one the ray really meets, for any wave normal. The default.
+    #[default]
+    Ray,
+    /// The peers' way (wgpu's `water` example, three.js `Water`): the probe at this pixel,
+    /// shifted by the wave normal's horizontal part, `n.xz * (0.001 + 1 / d) * 3.7` in UV
+    /// (`d` the distance from the eye). Right only for flat water.
+    Offset,
+}
+
+impl ProbeLookup {
+    /// Every lookup, default first.
+    pub const ALL: [ProbeLookup; 2] = [ProbeLookup::Ray, ProbeLookup::Offset];
+
+    /// Name in results and the generated WGSL constants (`PROBE_LOOKUP_*`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ProbeLookup::Ray => "ray",
+            ProbeLookup::Offset => "offset",
+        }
+    }
+
+    /// The shader constant that selects this lookup.
+    pub(crate) fn code(self) -> u32 {
+        match self {
+            ProbeLookup::Ray => 0,
+            ProbeLookup::Offset => 1,
+        }
+    }
+}
+
+/// The planar reflection probe of [`Fallback::Planar`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarSettings {
+    /// Probe resolution as a fraction of the output's, per axis, in [0.125, 1]. Cost: the
+    /// probe pass shades about `scale^2` of the boat pass's pixels (times the margin's area).
+    /// The default is 1: at 0.5 the probe's texels are two pixels wide, its outline is off by
+    /// up to a pixel, and each pixel it adds just outside the true outline is a false hit
+    /// (measured: `calm`'s false-hit rate 0.071 at 0.5, 0.030 at 1, Hi-Z's own 0.031;
+    /// `docs/method.md`, "The planar fallback").
+    pub scale: f32,
+    /// How far the probe's frustum reaches past the screen on each side, as a fraction of the
+    /// screen's half-size in NDC, in [0, 2]: waves tilt reflected rays toward points the
+    /// camera's own frustum, mirrored, would not hold. The probe's texels spread over the
+    /// widened frustum, so a larger margin also coarsens it.
+    pub margin: f32,
+    /// [`ProbeLookup::Ray`]: march steps along the mirrored ray inside the mirrored boat's
+    /// bounding box, in 1..=64, then half as many bisection steps. Cost: one probe-depth fetch
+    /// each, only where the ray meets the box.
+    pub steps: u32,
+    /// How the probe is read.
+    pub lookup: ProbeLookup,
+}
+
+impl Default for PlanarSettings {
+    fn default() -> Self {
+        Self { scale: 1.0, margin: 0.25, steps: 16, lookup: ProbeLookup::Ray }
+    }
+}
+
+impl PlanarSettings {
+    /// Checks every field against its documented range.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        range("ssr.planar.scale", self.scale, 0.125, 1.0)?;
+        range("ssr.planar.margin", self.margin, 0.0, 2.0)?;
+        int_range("ssr.planar.steps", self.steps, 1, 64)
+    }
+}
+
 /// Screen-space reflection tracing: the method, its parameters and hit validation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SsrSettings {
@@ -251,6 +356,10 @@ pub struct SsrSettings {
     pub hiz_start_steps: u32,
     /// Tests that refuse or weaken doubtful hits.
     pub validation: HitValidation,
+    /// What fills the reflection where the trace has no answer (misses, low confidence).
+    pub fallback: Fallback,
+    /// The planar probe of [`Fallback::Planar`] (ignored with [`Fallback::None`]).
+    pub planar: PlanarSettings,
 }
 
 impl Default for SsrSettings {
@@ -271,6 +380,8 @@ impl Default for SsrSettings {
             max_iterations: 400,
             hiz_start_steps: 2,
             validation: HitValidation::default(),
+            fallback: Fallback::default(),
+            planar: PlanarSettings::default(),
         }
     }
 }
@@ -293,6 +404,7 @@ impl SsrSettings {
         range("ssr.jitter", self.jitter, 0.0, 1.0)?;
         int_range("ssr.max_iterations", self.max_iterations, 1, 8192)?;
         int_range("ssr.hiz_start_steps", self.hiz_start_steps, 0, 16)?;
+        self.planar.validate()?;
         self.validation.validate()
     }
 }

@@ -20,6 +20,10 @@ pub const SKY: &str = include_str!("../shaders/sky.wgsl");
 pub const WATER_MESH: &str = include_str!("../shaders/water_mesh.wgsl");
 /// The water surface pass: position and normal targets.
 pub const WATER_SURFACE: &str = include_str!("../shaders/water_surface.wgsl");
+/// The planar probe's pass (after the boat's shading).
+pub const PLANAR_PROBE: &str = include_str!("../shaders/planar_probe.wgsl");
+/// Reading the planar probe along a reflected ray (the water shading's fallback).
+pub const PLANAR: &str = include_str!("../shaders/planar.wgsl");
 /// The water shading pass.
 pub const WATER_SHADE: &str = include_str!("../shaders/water_shade.wgsl");
 /// What every SSR tracing method shares.
@@ -56,6 +60,9 @@ pub fn constants() -> String {
     for m in TraceMethod::ALL {
         out += &format!("const METHOD_{}: u32 = {}u;\n", m.name().to_uppercase(), m.code());
     }
+    for lookup in crate::settings::ProbeLookup::ALL {
+        out += &format!("const PROBE_LOOKUP_{}: u32 = {}u;\n", lookup.name().to_uppercase(), lookup.code());
+    }
     for (name, kind) in crate::scene::water_mesh::mesh_kind::ALL {
         out += &format!("const {name}: u32 = {kind}u;\n");
     }
@@ -75,6 +82,12 @@ pub fn boat_module() -> String {
     module(&[COMMON, BOAT])
 }
 
+/// Complete module source of the planar probe's pass: the boat's shading and the probe's
+/// entry point.
+pub fn planar_probe_module() -> String {
+    module(&[COMMON, BOAT, PLANAR_PROBE])
+}
+
 /// Complete module source of the sky pass.
 pub fn sky_module() -> String {
     module(&[COMMON, SKY])
@@ -87,7 +100,7 @@ pub fn water_surface_module() -> String {
 
 /// Complete module source of the water shading pass.
 pub fn water_shade_module() -> String {
-    module(&[COMMON, FULLSCREEN, GERSTNER, WATER_SHADE])
+    module(&[COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
 }
 
 /// Complete module source of the trace pass for `method`: every method's file, and the
@@ -118,6 +131,7 @@ pub fn debug_view_module() -> String {
 pub fn all_modules() -> Vec<(String, String)> {
     let mut all = vec![
         ("boat".to_owned(), boat_module()),
+        ("planar_probe".to_owned(), planar_probe_module()),
         ("sky".to_owned(), sky_module()),
         ("water_surface".to_owned(), water_surface_module()),
         ("water_shade".to_owned(), water_shade_module()),

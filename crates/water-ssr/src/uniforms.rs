@@ -33,9 +33,14 @@ pub struct CameraUniform {
 impl CameraUniform {
     /// Matrices of `camera` for a `width` x `height` target.
     pub fn new(camera: &Camera, width: u32, height: u32) -> Self {
+        let proj = camera.projection(width.max(1) as f32 / height.max(1) as f32);
+        Self::with_projection(camera, proj, width, height)
+    }
+
+    /// `camera`'s view with another projection `proj` (the planar probe's widened frustum).
+    pub fn with_projection(camera: &Camera, proj: Mat4, width: u32, height: u32) -> Self {
         let (w, h) = (width.max(1) as f32, height.max(1) as f32);
         let view = camera.view();
-        let proj = camera.projection(w / h);
         let view_proj = proj * view;
         Self {
             view: view.to_cols_array_2d(),
@@ -259,6 +264,31 @@ impl BoatUniform {
     }
 }
 
+/// `struct Probe` in `planar.wgsl`: how the water shading reads the planar probe.
+/// [`Zeroable::zeroed`] is the probe switched off.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct ProbeUniform {
+    /// World to the probe's clip space.
+    pub view_proj: [[f32; 4]; 4],
+    /// The probe's clip space to world.
+    pub inv_view_proj: [[f32; 4]; 4],
+    /// The mirrored boat's world bounding box minimum; w: 1 when the probe is on.
+    pub box_min: [f32; 4],
+    /// The box's maximum; w: march steps.
+    pub box_max: [f32; 4],
+    /// x: lookup code; y: thickness, metres; z, w: the projection's `a`, `b` (the view
+    /// distance of NDC depth `z` is `b / (z + a)`).
+    pub params: [f32; 4],
+}
+
+impl ProbeUniform {
+    /// The probe switched off: the shading shows the sky wherever the trace misses.
+    pub fn off() -> Self {
+        Zeroable::zeroed()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -270,6 +300,7 @@ mod tests {
         assert_eq!(std::mem::size_of::<WaterUniform>(), MAX_WAVES * 32 + 64);
         assert_eq!(std::mem::size_of::<SsrUniform>(), 64);
         assert_eq!(std::mem::size_of::<BoatUniform>(), 3 * 64 + 32);
+        assert_eq!(std::mem::size_of::<ProbeUniform>(), 2 * 64 + 48);
     }
 
     #[test]

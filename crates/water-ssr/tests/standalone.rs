@@ -129,6 +129,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
         scene_normal: None,
         clip_depth: None,
         environment: &sky,
+        probe: None,
     };
     let bindings = pass.bind(&ctx.device, &inputs);
     let (sun, sky_settings, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
@@ -136,7 +137,16 @@ fn water_pass_reflects_any_scene_it_is_given() {
         &ctx.device,
         &ctx.queue,
         &bindings,
-        &WaterFrame { camera: &camera, size: SIZE, time: 0.0, water: &water, sun: &sun, sky: &sky_settings, ssr: &ssr },
+        &WaterFrame {
+            camera: &camera,
+            size: SIZE,
+            time: 0.0,
+            water: &water,
+            sun: &sun,
+            sky: &sky_settings,
+            ssr: &ssr,
+            probe: &water_ssr::uniforms::ProbeUniform::off(),
+        },
     );
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     pass.record(&mut encoder, &bindings, &WaterTargets { color: &frame.view, depth: &frame_depth.view, debug: None }, Default::default());

@@ -11,7 +11,8 @@ use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
 use water_ssr::{
-    FrameInput, FramePass, GpuContext, Offscreen, Renderer, RendererConfig, SsrSettings, TraceMethod, TraceResolution, OFFSCREEN_FORMAT,
+    Fallback, FrameInput, FramePass, GpuContext, Offscreen, Renderer, RendererConfig, SsrSettings, TraceMethod, TraceResolution,
+    OFFSCREEN_FORMAT,
 };
 
 use crate::args::{CameraArgs, SsrArgs};
@@ -38,6 +39,10 @@ pub struct BenchArgs {
     /// Trace resolutions to time: full, half (one ray per 2x2 pixels, upsampled) or all.
     #[arg(long, default_value = "full", value_name = "full|half|all")]
     pub trace_res: String,
+    /// Fallbacks to time where the trace has no answer: none (the sky), planar (the planar
+    /// probe and its lookup) or all.
+    #[arg(long, default_value = "none", value_name = "none|planar|all")]
+    pub fallback: String,
     /// Timed frames per method and size; the waves move 1/60 s a frame.
     #[arg(long, default_value_t = 60)]
     pub frames: u32,
@@ -116,6 +121,8 @@ pub struct Run {
     pub height: u32,
     /// Trace resolution: `full` or `half`.
     pub trace_res: &'static str,
+    /// Fallback where the trace has no answer: `none` or `planar`.
+    pub fallback: &'static str,
     /// Whether this run used the default settings (the default method, no SSR flags).
     pub default: bool,
     /// Whole frame: from the first pass's start to the last one's end (GPU timestamps), or
@@ -153,6 +160,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let sizes = parse_sizes(&a)?;
     let methods = parse_methods(&a.method)?;
     let resolutions = parse_trace_res(&a.trace_res)?;
+    let fallbacks = parse_fallbacks(&a.fallback)?;
     if a.frames == 0 {
         return Err(UsageError("--frames must be at least 1".into()).into());
     }
@@ -173,20 +181,25 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if source == "wall" {
         eprintln!("this adapter has no timestamp queries: frame times are CPU wall time from submit to finish, and no pass times");
     }
-    let total = sizes.len() * methods.len() * resolutions.len();
+    let total = sizes.len() * methods.len() * resolutions.len() * fallbacks.len();
     let progress = indicatif::ProgressBar::new((total as u64) * u64::from(a.warmup + a.frames + 1));
     progress.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {msg}").expect("a valid template"));
     let mut runs = Vec::with_capacity(total);
     for &size in &sizes {
         for &method in &methods {
             for &resolution in &resolutions {
-                let what = format!("{method} at {}x{}, {} resolution", size.0, size.1, resolution.name());
-                progress.set_message(what.clone());
-                let settings = SsrSettings { method, resolution, ..ssr.clone() };
-                let job = Job { ctx: &ctx, scene: &scene, camera, ssr: &settings, size, frames: a.frames, warmup: a.warmup };
-                let mut run = time_one(&job, &progress).with_context(|| what.clone())?;
-                run.default = is_default && method == TraceMethod::default() && resolution == TraceResolution::default();
-                runs.push(run);
+                for &fallback in &fallbacks {
+                    let what = format!("{method} at {}x{}, {} resolution, fallback {}", size.0, size.1, resolution.name(), fallback.name());
+                    progress.set_message(what.clone());
+                    let settings = SsrSettings { method, resolution, fallback, ..ssr.clone() };
+                    let job = Job { ctx: &ctx, scene: &scene, camera, ssr: &settings, size, frames: a.frames, warmup: a.warmup };
+                    let mut run = time_one(&job, &progress).with_context(|| what.clone())?;
+                    run.default = is_default
+                        && method == TraceMethod::default()
+                        && resolution == TraceResolution::default()
+                        && fallback == Fallback::default();
+                    runs.push(run);
+                }
             }
         }
     }
@@ -270,6 +283,7 @@ fn time_one(job: &Job<'_>, progress: &indicatif::ProgressBar) -> anyhow::Result<
         width: job.size.0,
         height: job.size.1,
         trace_res: job.ssr.resolution.name(),
+        fallback: job.ssr.fallback.name(),
         default: false,
         frame: Stats::of(&frames),
         passes: passes.into_iter().map(|(name, v)| (name, Stats::of(&v))).collect(),
@@ -312,8 +326,8 @@ fn fill_ratios(runs: &mut [Run]) {
 pub fn table(runs: &[Run]) -> String {
     use std::fmt::Write;
     let mut s = String::from(
-        "| method | size | trace res | frame mean | median | mode | p99 | min | max | stddev | trace mean | trace vs linear | fetches mean | fetches p99 |\n\
-         |---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| method | size | trace res | fallback | frame mean | median | mode | p99 | min | max | stddev | trace mean | trace vs linear | fetches mean | fetches p99 |\n\
+         |---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in runs {
         let f = &r.frame;
@@ -321,11 +335,12 @@ pub fn table(runs: &[Run]) -> String {
         let ratio = r.trace_vs_linear.map_or("-".to_owned(), |x| format!("{x:.2}x"));
         let _ = writeln!(
             s,
-            "| {} | {}x{} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {trace} | {ratio} | {:.1} | {:.0} |",
+            "| {} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {trace} | {ratio} | {:.1} | {:.0} |",
             r.method,
             r.width,
             r.height,
             r.trace_res,
+            r.fallback,
             f.mean,
             f.median,
             f.mode,
@@ -367,6 +382,13 @@ fn parse_trace_res(spec: &str) -> Result<Vec<TraceResolution>, UsageError> {
     match spec.trim() {
         "all" => Ok(TraceResolution::ALL.to_vec()),
         name => crate::args::parse_resolution(name).map(|r| vec![r]).map_err(|e| UsageError(format!("--trace-res: {e}, all"))),
+    }
+}
+
+fn parse_fallbacks(spec: &str) -> Result<Vec<Fallback>, UsageError> {
+    match spec.trim() {
+        "all" => Ok(Fallback::ALL.to_vec()),
+        name => crate::args::parse_fallback(name).map(|f| vec![f]).map_err(|e| UsageError(format!("--fallback: {e}, all"))),
     }
 }
 

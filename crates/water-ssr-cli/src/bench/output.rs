@@ -18,7 +18,7 @@ const FRAME_GAP_US: f64 = 100.0;
 pub fn chrome_trace(runs: &[Run]) -> Value {
     let mut events = Vec::new();
     for (tid, run) in runs.iter().enumerate() {
-        let name = format!("{} {}x{} {}", run.method, run.width, run.height, run.trace_res);
+        let name = format!("{} {}x{} {} {}", run.method, run.width, run.height, run.trace_res, run.fallback);
         events.push(json!({"name": "thread_name", "ph": "M", "pid": 1, "tid": tid, "args": {"name": name}}));
         let mut t = 0.0;
         for (i, frame) in run.timeline.iter().enumerate() {
@@ -78,7 +78,7 @@ pub fn plot(path: &Path, runs: &[Run], adapter: &str) -> Result<(), PlotError> {
     chart.configure_mesh().x_desc("megapixels").y_desc("frame, median ms").draw().map_err(|e| fail(&e))?;
     let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for r in runs {
-        let key = format!("{} ({})", r.method, r.trace_res);
+        let key = format!("{} ({}, fallback {})", r.method, r.trace_res, r.fallback);
         let point = (mpix(r), r.frame.median);
         match series.iter_mut().find(|(k, _)| *k == key) {
             Some((_, points)) => points.push(point),

@@ -1,7 +1,7 @@
 //! The GPU reflection methods `compare` can judge. Each is a way of producing the water
 //! pass's reflection layer; add a variant (and its settings mapping) to compare another.
 
-use water_ssr::{HitValidation, SsrSettings, TraceMethod, TraceResolution};
+use water_ssr::{Fallback, HitValidation, PlanarSettings, ProbeLookup, SsrSettings, TraceMethod, TraceResolution};
 
 use crate::UsageError;
 
@@ -19,11 +19,18 @@ pub enum Method {
     HiZ,
     /// Hi-Z traced at half resolution (one ray per 2x2 pixels) and upsampled.
     HiZHalf,
+    /// Hi-Z with the planar probe filling what it leaves (`docs/method.md`, "The planar
+    /// fallback").
+    HiZPlanar,
+    /// The planar probe alone, read as wgpu's `water` example and three.js `Water` read
+    /// theirs: this pixel shifted by the wave normal; no trace.
+    Planar,
 }
 
 impl Method {
     /// Every method, in report order.
-    pub const ALL: [Method; 5] = [Method::Linear, Method::LinearValidated, Method::Dda, Method::HiZ, Method::HiZHalf];
+    pub const ALL: [Method; 7] =
+        [Method::Linear, Method::LinearValidated, Method::Dda, Method::HiZ, Method::HiZHalf, Method::HiZPlanar, Method::Planar];
 
     /// Name on the command line and in results.
     pub fn name(self) -> &'static str {
@@ -33,6 +40,8 @@ impl Method {
             Method::Dda => "dda",
             Method::HiZ => "hiz",
             Method::HiZHalf => "hiz+half",
+            Method::HiZPlanar => "hiz+planar",
+            Method::Planar => "planar",
         }
     }
 
@@ -44,11 +53,19 @@ impl Method {
             Method::Dda => TraceMethod::Dda.description(),
             Method::HiZ => TraceMethod::HiZ.description(),
             Method::HiZHalf => "Hi-Z at half resolution, one ray per 2x2 pixels, depth- and normal-aware upsample",
+            Method::HiZPlanar => {
+                "Hi-Z, and where its weight is below 1 the planar probe (the boat mirrored about the water plane) marched along the mirrored reflected ray"
+            }
+            Method::Planar => {
+                "the planar probe alone, as wgpu's water example and three.js Water do it: the probe at the pixel, shifted by the wave normal; no trace"
+            }
         }
     }
 
     /// The SSR settings that run this method, starting from the user's (flag-adjusted) ones:
-    /// the method and, for `linear`, validation off; everything else as the user set it.
+    /// the method and, for `linear`, validation off; for `hiz+planar` and `planar`, the planar
+    /// fallback (and for `planar`, the trace off and the peers' lookup); everything else as
+    /// the user set it.
     pub fn settings(self, user: &SsrSettings) -> SsrSettings {
         match self {
             Method::Linear => SsrSettings { method: TraceMethod::Linear, validation: HitValidation::off(), ..user.clone() },
@@ -56,6 +73,15 @@ impl Method {
             Method::Dda => SsrSettings { method: TraceMethod::Dda, ..user.clone() },
             Method::HiZ => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Full, ..user.clone() },
             Method::HiZHalf => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Half, ..user.clone() },
+            Method::HiZPlanar => {
+                SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Full, fallback: Fallback::Planar, ..user.clone() }
+            }
+            Method::Planar => SsrSettings {
+                enabled: false,
+                fallback: Fallback::Planar,
+                planar: PlanarSettings { lookup: ProbeLookup::Offset, ..user.planar },
+                ..user.clone()
+            },
         }
     }
 
@@ -90,5 +116,9 @@ mod tests {
         let user = SsrSettings::default();
         assert_eq!(Method::Linear.settings(&user), SsrSettings::seed());
         assert_eq!(Method::HiZ.settings(&user).validation, HitValidation::default());
+        assert_eq!(Method::parse_list("hiz+planar,planar").unwrap(), vec![Method::HiZPlanar, Method::Planar]);
+        let planar = Method::Planar.settings(&user);
+        assert!(!planar.enabled && planar.fallback == Fallback::Planar && planar.planar.lookup == ProbeLookup::Offset);
+        assert_eq!(Method::HiZPlanar.settings(&user), SsrSettings { fallback: Fallback::Planar, ..user });
     }
 }

@@ -10,9 +10,9 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::{Args, FromArgMatches};
 use water_ssr::readback::Image;
-use water_ssr::{Camera, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
+use water_ssr::{Camera, Fallback, FrameInput, GpuContext, Offscreen, Renderer, RendererConfig, Scene, SsrSettings, OFFSCREEN_FORMAT};
 use water_ssr_reference::heatmap::heat_map;
-use water_ssr_reference::{compare, Case, GpuFrame, MetricsConfig, ReferenceImage, Suite};
+use water_ssr_reference::{compare, fallback_effect, Case, GpuFrame, MetricsConfig, ReferenceImage, Suite};
 
 use crate::args::{CameraArgs, SsrArgs};
 use crate::output::{check_writable, write_file, write_png};
@@ -34,8 +34,9 @@ pub struct CompareArgs {
     #[arg(long, value_name = "FILE.toml")]
     pub suite_file: Option<PathBuf>,
     /// GPU methods to judge: `all`, or names separated by commas: linear (the seed, no hit
-    /// validation), linear+validation, dda, hiz.
-    #[arg(long, default_value = "all", value_name = "all|linear|linear+validation|dda|hiz|hiz+half")]
+    /// validation), linear+validation, dda, hiz, hiz+half, hiz+planar (Hi-Z with the planar
+    /// fallback), planar (the planar probe alone, as the peers read it).
+    #[arg(long, default_value = "all", value_name = "all|linear|linear+validation|dda|hiz|hiz+half|hiz+planar|planar")]
     pub method: String,
     /// Image width in pixels.
     #[arg(long, default_value_t = 320)]
@@ -168,10 +169,23 @@ struct Job<'a> {
 fn judge(ctx: &GpuContext, job: &Job<'_>, user_ssr: &SsrSettings, heat_map_path: Option<&Path>, force: bool) -> anyhow::Result<Row> {
     let size = (job.reference.width, job.reference.height);
     let frame = FrameInput { camera: job.camera, time: job.case.time };
-    let gpu = render_gpu(ctx, job.scene, job.method.settings(user_ssr), &frame, size)
-        .with_context(|| format!("case `{}`, method {}: GPU render failed", job.case.name, job.method.name()))?;
-    let frame = GpuFrame { color: &gpu.color, reflection: &gpu.reflection, aux: &gpu.aux };
-    let cmp = compare(job.reference, &frame, &MetricsConfig::default())?;
+    let settings = job.method.settings(user_ssr);
+    let failed = || format!("case `{}`, method {}: GPU render failed", job.case.name, job.method.name());
+    let gpu = render_gpu(ctx, job.scene, settings.clone(), &frame, size).with_context(failed)?;
+    let judged = GpuFrame { color: &gpu.color, reflection: &gpu.reflection, aux: &gpu.aux };
+    let cmp = compare(job.reference, &judged, &MetricsConfig::default())?;
+    // What the fallback changed: the same frame without it, judged pixel by pixel.
+    let fallback = if settings.fallback == Fallback::None {
+        None
+    } else {
+        let bare = render_gpu(ctx, job.scene, SsrSettings { fallback: Fallback::None, ..settings }, &frame, size).with_context(failed)?;
+        let bare = compare(
+            job.reference,
+            &GpuFrame { color: &bare.color, reflection: &bare.reflection, aux: &bare.aux },
+            &MetricsConfig::default(),
+        )?;
+        Some(fallback_effect(job.reference, &bare, &cmp))
+    };
     if let Some(path) = heat_map_path {
         write_png(path, 2 * size.0, 2 * size.1, &heat_map(job.reference, &gpu.color.data, &cmp), force)?;
     }
@@ -184,6 +198,7 @@ fn judge(ctx: &GpuContext, job: &Job<'_>, user_ssr: &SsrSettings, heat_map_path:
         width: size.0,
         height: size.1,
         metrics: cmp.metrics,
+        fallback,
         reference_ms: job.reference_ms,
         gpu_ms: gpu.ms,
         gpu_ms_source: gpu.ms_source,

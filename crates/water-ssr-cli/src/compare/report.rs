@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::Serialize;
 use water_ssr_reference::heatmap::class_color;
-use water_ssr_reference::{HitClass, Metrics, MetricsConfig};
+use water_ssr_reference::{FallbackEffect, HitClass, Metrics, MetricsConfig};
 
 /// The command that regenerates docs/quality.md, from the repository root.
 pub const DOCS_COMMAND: &str = "WGPU_BACKEND=vulkan cargo run --release -p water-ssr-cli -- compare --suite all --method all \
@@ -26,6 +26,10 @@ pub struct Row {
     /// The figures.
     #[serde(flatten)]
     pub metrics: Metrics,
+    /// What the fallback changed against the same frame without it (methods with a
+    /// fallback only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fallback: Option<FallbackEffect>,
     /// Mean depth (or pyramid) fetches per visible water pixel.
     pub fetches_mean: f64,
     /// 99th percentile of the fetches per visible water pixel.
@@ -65,14 +69,14 @@ pub fn progress_line(index: usize, total: usize, row: &Row) -> String {
 /// The results as a Markdown table.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| case | method | hit IoU | false-hit rate | missed-hit rate | avoidable misses | unavoidable misses | FLIP (reflection) | FLIP (hit px) | PSNR (reflection) | FLIP (final) | PSNR (final) | fetches mean | fetches p99 | water px | true hits | reference ms | GPU ms |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| case | method | hit IoU | false-hit rate | missed-hit rate | avoidable misses | unavoidable misses | FLIP (reflection) | FLIP (hit px) | PSNR (reflection) | FLIP (final) | PSNR (final) | fetches mean | fetches p99 | water px | true hits | fallback filled | fallback made wrong | reference ms | GPU ms |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         let m = &r.metrics;
         let _ = writeln!(
             s,
-            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} dB | {:.3} | {:.1} dB | {:.1} | {:.0} | {} | {} | {:.0} | {:.1} |",
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} dB | {:.3} | {:.1} dB | {:.1} | {:.0} | {} | {} | {} | {} | {:.0} | {:.1} |",
             r.case,
             r.method,
             m.iou,
@@ -89,6 +93,8 @@ pub fn table(rows: &[Row]) -> String {
             r.fetches_p99,
             m.water_pixels,
             m.truth_hits,
+            r.fallback.map_or("-".to_owned(), |f| format!("{} of {}", f.filled, f.unavoidable_misses)),
+            r.fallback.map_or("-".to_owned(), |f| f.made_wrong.to_string()),
             r.reference_ms,
             r.gpu_ms
         );
@@ -172,7 +178,11 @@ fn method_section(info: &ReportInfo<'_>) -> String {
          along the reflected ray; both images use the same sky, so only the SSR differs), sRGB, mean FLIP (nv-flip, {:.1} \
          pixels per degree) and PSNR (capped at 100 dB) over all judged pixels; **FLIP (hit px)** is the mean FLIP over \
          the pixels where either image shows a hit, where the SSR's errors are.\n\
-         - **FLIP / PSNR (final)**: the same over the final images.\n\n",
+         - **FLIP / PSNR (final)**: the same over the final images.\n\
+         - **fallback filled / made wrong** (methods with a fallback): the same frame is also rendered without the \
+         fallback; *filled* counts its unavoidable misses (or wrong distances) that the fallback made right hits, of all \
+         of them; *made wrong* counts the pixels right without the fallback (a right hit, or sky on both) that are wrong \
+         with it.\n\n",
         c.distance_tolerance,
         c.distance_tolerance_rel * 100.0,
         c.pixels_per_degree

@@ -9,7 +9,8 @@
 use egui::{Slider, SliderClamping, Ui};
 use water_ssr::passes::debug_view::DebugView;
 use water_ssr::{
-    HitValidation, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind, WaterSettings, Wave, MAX_WAVES,
+    Fallback, HitValidation, ProbeLookup, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution, WaterMeshKind,
+    WaterSettings, Wave, MAX_WAVES,
 };
 
 use super::camera::CameraMode;
@@ -32,6 +33,9 @@ const THICKNESS: Range<f32> = 0.001..=100.0;
 const ITERATIONS: Range<u32> = 1..=8192;
 const STRIDE: Range<u32> = 1..=64;
 const START_STEPS: Range<u32> = 0..=16;
+const PROBE_SCALE: Range<f32> = 0.125..=1.0;
+const PROBE_MARGIN: Range<f32> = 0.0..=2.0;
+const PROBE_STEPS: Range<u32> = 1..=64;
 /// Every level a pyramid can have; the pass clamps to the levels the size has.
 const PYRAMID_LEVELS: Range<u32> = 0..=(water_ssr::passes::ssr::pyramid::MAX_PYRAMID_LEVELS as u32 - 1);
 const UNIT: Range<f32> = 0.0..=1.0;
@@ -303,8 +307,25 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
         max_iterations,
         hiz_start_steps,
         validation,
+        fallback,
+        planar,
     } = s;
     ui.checkbox(enabled, "trace reflections");
+    egui::ComboBox::from_label("fallback").selected_text(fallback.name()).show_ui(ui, |ui| {
+        for f in Fallback::ALL {
+            ui.selectable_value(fallback, f, f.name());
+        }
+    });
+    if *fallback == Fallback::Planar {
+        float(ui, &mut planar.scale, PROBE_SCALE, false, "probe scale");
+        float(ui, &mut planar.margin, PROBE_MARGIN, false, "probe margin");
+        int(ui, &mut planar.steps, PROBE_STEPS, false, "probe steps");
+        egui::ComboBox::from_label("probe lookup").selected_text(planar.lookup.name()).show_ui(ui, |ui| {
+            for l in ProbeLookup::ALL {
+                ui.selectable_value(&mut planar.lookup, l, l.name());
+            }
+        });
+    }
     ui.add_enabled_ui(*enabled, |ui| {
         egui::ComboBox::from_label("method").selected_text(method.name()).show_ui(ui, |ui| {
             for m in TraceMethod::ALL {

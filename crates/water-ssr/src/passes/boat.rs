@@ -143,6 +143,8 @@ impl BoatTextures {
 
 /// Draws a triangle mesh with Blinn-Phong lighting; also its water-clip cap, depth only.
 pub struct BoatPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
     camera: wgpu::Buffer,
     light: wgpu::Buffer,
     boat: wgpu::Buffer,
@@ -242,6 +244,36 @@ impl BoatPass {
             light,
             boat,
             bind_group,
+            layout,
+            pipeline_layout,
+        }
+    }
+
+    /// The layout of group 0 (camera, light, boat uniforms), for passes that draw the boat
+    /// with uniforms of their own ([`super::PlanarProbePass`]).
+    pub(crate) fn uniform_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.layout
+    }
+
+    /// The layout of the boat's colour pipelines: group 0 and the texture group 1.
+    pub(crate) fn pipeline_layout(&self) -> &wgpu::PipelineLayout {
+        &self.pipeline_layout
+    }
+
+    /// The vertex buffer layout of `boat.wgsl`'s `vs_main`.
+    pub(crate) fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &VERTEX_ATTRIBUTES,
+        }
+    }
+
+    /// Draws the boat's parts with their textures into `pass`, whose pipeline and group 0
+    /// the caller has set.
+    pub(crate) fn draw_textured(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if let Some(mesh) = &self.mesh {
+            mesh.draw_textured(pass, &self.textures);
         }
     }
 

@@ -3,11 +3,13 @@
 
 pub mod boat;
 pub mod debug_view;
+pub mod planar;
 pub mod sky;
 pub mod ssr;
 pub mod water;
 
 pub use boat::BoatPass;
+pub use planar::{PlanarProbePass, ProbeFrame, ProbeTargets};
 pub use sky::SkyPass;
 pub use ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
 pub use water::{WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};

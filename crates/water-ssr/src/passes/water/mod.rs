@@ -17,7 +17,7 @@ use crate::passes::ssr::{SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
 use crate::scene::MeshView;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
-use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
+use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
 
 /// The textures the water pass reads, all of `size` except the environment.
 pub struct WaterInputs<'a> {
@@ -35,6 +35,10 @@ pub struct WaterInputs<'a> {
     pub clip_depth: Option<&'a wgpu::TextureView>,
     /// Environment cube map in linear radiance, shown where SSR misses.
     pub environment: &'a wgpu::TextureView,
+    /// A planar reflection probe to fall back on where SSR has no answer: premultiplied
+    /// colour (filterable float, alpha = coverage) and `Depth32Float` depth, read as
+    /// [`WaterFrame::probe`] says (`docs/method.md`, "The planar fallback"); `None`: none.
+    pub probe: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
 }
 
 /// Everything the water pass keeps per set of [`WaterInputs`]: its intermediate targets
@@ -88,6 +92,8 @@ pub struct WaterFrame<'a> {
     pub sky: &'a SkySettings,
     /// Tracing settings.
     pub ssr: &'a SsrSettings,
+    /// How the shading reads [`WaterInputs::probe`]; zeroed: the fallback is off.
+    pub probe: &'a ProbeUniform,
 }
 
 /// Water mesh, Gerstner displacement, SSR and shading.
@@ -96,6 +102,7 @@ pub struct WaterPass {
     ssr: SsrPass,
     shade: WaterShadePass,
     no_clip: wgpu::TextureView,
+    no_probe: wgpu::TextureView,
 }
 
 impl WaterPass {
@@ -106,6 +113,7 @@ impl WaterPass {
             ssr: SsrPass::new(device),
             shade: WaterShadePass::new(device, output_format),
             no_clip: far_depth_texel(device, queue),
+            no_probe: super::texel_view(device, "WaterPass::no_probe", crate::targets::SCENE_COLOR_FORMAT, wgpu::TextureUsages::empty()),
         }
     }
 
@@ -131,6 +139,9 @@ impl WaterPass {
                 scene_color: inputs.scene_color,
                 scene_depth: inputs.scene_depth,
                 environment: inputs.environment,
+                // Without a probe: a transparent texel and the far-plane depth ("nothing").
+                probe_color: inputs.probe.map_or(&self.no_probe, |p| p.0),
+                probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.1),
             },
         );
         let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
@@ -145,7 +156,7 @@ impl WaterPass {
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
         self.surface.prepare(device, queue, (&camera, &water), &mesh);
         self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr);
-        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water);
+        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water, frame.probe);
     }
 
     /// Records the surface, the trace and the shading over `targets.color`.

@@ -9,7 +9,7 @@ use crate::passes::{
 /// Shading runs only where the surface pass drew water.
 const WATER: Coverage = Coverage::Depth;
 use crate::targets::DEBUG_FORMAT;
-use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
+use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
 
 /// The textures shading reads, all of the output's size except the sky cube.
 pub struct ShadeInputs<'a> {
@@ -27,6 +27,10 @@ pub struct ShadeInputs<'a> {
     pub scene_depth: &'a wgpu::TextureView,
     /// Environment cube for what SSR cannot see.
     pub environment: &'a wgpu::TextureView,
+    /// The planar probe's colour (premultiplied, filterable float) and depth.
+    pub probe_color: &'a wgpu::TextureView,
+    /// The planar probe's depth, `Depth32Float`.
+    pub probe_depth: &'a wgpu::TextureView,
 }
 
 /// Shades the water pixels over a colour target.
@@ -34,6 +38,7 @@ pub struct WaterShadePass {
     camera: wgpu::Buffer,
     light: wgpu::Buffer,
     water: wgpu::Buffer,
+    probe: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
     input_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
@@ -48,11 +53,12 @@ impl WaterShadePass {
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("WaterShadePass::uniform_layout"),
-            entries: &[uniform_entry(0, fragment), uniform_entry(1, fragment), uniform_entry(2, fragment)],
+            entries: &[uniform_entry(0, fragment), uniform_entry(1, fragment), uniform_entry(2, fragment), uniform_entry(3, fragment)],
         });
         let camera = uniform_buffer::<CameraUniform>(device, "WaterShadePass::camera");
         let light = uniform_buffer::<LightUniform>(device, "WaterShadePass::light");
         let water = uniform_buffer::<WaterUniform>(device, "WaterShadePass::water");
+        let probe = uniform_buffer::<ProbeUniform>(device, "WaterShadePass::probe");
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("WaterShadePass::uniform_group"),
             layout: &uniform_layout,
@@ -60,6 +66,7 @@ impl WaterShadePass {
                 wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: water.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: probe.as_entire_binding() },
             ],
         });
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
@@ -76,6 +83,8 @@ impl WaterShadePass {
                 texture_entry(5, wgpu::TextureSampleType::Depth, d2),
                 texture_entry(6, float, cube),
                 sampler_entry(7),
+                texture_entry(8, float, d2),
+                texture_entry(9, wgpu::TextureSampleType::Depth, d2),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -102,6 +111,7 @@ impl WaterShadePass {
             camera,
             light,
             water,
+            probe,
             uniform_group,
             input_layout,
             sampler: linear_sampler(device, "WaterShadePass::sampler"),
@@ -123,13 +133,16 @@ impl WaterShadePass {
                 wgpu::BindGroupEntry { binding: 5, resource: view(inputs.scene_depth) },
                 wgpu::BindGroupEntry { binding: 6, resource: view(inputs.environment) },
                 wgpu::BindGroupEntry { binding: 7, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe_color) },
+                wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe_depth) },
             ],
         })
     }
 
-    /// Uploads this frame's uniforms.
-    pub fn prepare(&self, queue: &wgpu::Queue, camera: &CameraUniform, light: &LightUniform, water: &WaterUniform) {
+    /// Uploads this frame's uniforms; a zeroed `probe` leaves the fallback off.
+    pub fn prepare(&self, queue: &wgpu::Queue, camera: &CameraUniform, light: &LightUniform, water: &WaterUniform, probe: &ProbeUniform) {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
+        queue.write_buffer(&self.probe, 0, bytemuck::bytes_of(probe));
         queue.write_buffer(&self.light, 0, bytemuck::bytes_of(light));
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(water));
     }

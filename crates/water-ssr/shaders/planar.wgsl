@@ -1,0 +1,175 @@
+// planar.wgsl: reading the planar reflection probe along a reflected ray (docs/method.md,
+// "The planar fallback").
+//
+// The probe holds the boat mirrored about y = 0 as the camera sees it, through a frustum
+// widened past the screen (planar_probe.wgsl draws it). For flat water the reflection of a
+// pixel is the probe at that pixel. For waves, the reflected ray r from the water point p,
+// mirrored (p' = M p, r' = M r, M the reflection y -> -y), meets the mirrored boat where the
+// real ray meets the boat, and that point lies in the probe wherever the mirrored eye sees
+// it: the lookup marches p' + t r' inside the mirrored boat's bounding box against the
+// probe's depth, then bisects the crossing. `PROBE_LOOKUP_OFFSET` reads the probe as the
+// peers do instead (wgpu's `water` example, three.js `Water`): this pixel shifted by the
+// wave normal, right only for flat water.
+//
+// The including module declares `probe` (uniform), `probe_color` (filterable) and
+// `probe_depth` (depth) and a filtering `linear_sampler`. Needs common.wgsl.
+
+struct Probe {
+    // World to the probe's clip space (the camera's view, the widened projection).
+    view_proj: mat4x4<f32>,
+    // Probe clip space to world.
+    inv_view_proj: mat4x4<f32>,
+    // The mirrored boat's world bounding box; box_min.w: 1 when the probe is on.
+    box_min: vec4<f32>,
+    // box_max.w: march steps.
+    box_max: vec4<f32>,
+    // x: PROBE_LOOKUP_*; y: thickness in metres; z, w: a, b of the projection, so that the
+    // view distance of an NDC depth is b / (depth + a).
+    params: vec4<f32>,
+};
+
+// Metres a bisected crossing may stay behind the probe's surface: the bisection ends within a
+// few millimetres of a real crossing on the meshes drawn here.
+const PROBE_CROSSING_GAP: f32 = 0.1;
+
+// What the probe shows along a ray: premultiplied colour (a: coverage, 0 = nothing) and
+// the distance along the ray, metres.
+struct ProbeHit {
+    color: vec4<f32>,
+    distance: f32,
+};
+
+fn probe_on() -> bool {
+    return probe.box_min.w > 0.5;
+}
+
+// Probe UV and linear view depth of world point `x`.
+fn probe_project(x: vec3<f32>) -> vec3<f32> {
+    let clip = probe.view_proj * vec4<f32>(x, 1.0);
+    return vec3<f32>(uv_from_ndc(clip.xy / clip.w), clip.w);
+}
+
+// `uv` clamped into the probe, and NaN (from a degenerate projection) replaced: llvmpipe runs
+// the texture reads of masked-off lanes too, and crashes on NaN or huge coordinates, so
+// every coordinate given to the probe's textures goes through this. The test is on the bits,
+// which no fast-math folding can assume away.
+fn probe_safe_uv(uv: vec2<f32>) -> vec2<f32> {
+    let finite = (bitcast<vec2<u32>>(uv) & vec2<u32>(0x7fffffffu)) < vec2<u32>(0x7f800000u);
+    return select(vec2<f32>(0.0), clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)), finite);
+}
+
+fn probe_texel(uv: vec2<f32>) -> vec2<i32> {
+    let size = vec2<f32>(textureDimensions(probe_depth));
+    return vec2<i32>(min(probe_safe_uv(uv) * size, size - 1.0));
+}
+
+// Linear view depth stored in the probe at `uv`; far beyond anything where nothing was drawn.
+fn probe_stored_depth(uv: vec2<f32>) -> f32 {
+    let d = textureLoad(probe_depth, probe_texel(uv), 0);
+    return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
+}
+
+// How far the ray's sample at `x` lies behind the probe's surface there (negative: in
+// front); a huge negative number off the probe.
+fn probe_gap(x: vec3<f32>) -> f32 {
+    let s = probe_project(x);
+    if !inside_unit_square(s.xy) || s.z <= 0.0 {
+        return -1e30;
+    }
+    return s.z - probe_stored_depth(s.xy);
+}
+
+// Entry and exit distances of the ray `o + t d` through the mirrored boat's box (t >= 0);
+// entry > exit when it misses.
+fn probe_box_span(o: vec3<f32>, d: vec3<f32>) -> vec2<f32> {
+    let inv = 1.0 / select(d, vec3<f32>(1e-8), abs(d) < vec3<f32>(1e-8));
+    let a = (probe.box_min.xyz - o) * inv;
+    let b = (probe.box_max.xyz - o) * inv;
+    let lo = min(a, b);
+    let hi = max(a, b);
+    return vec2<f32>(max(max(lo.x, lo.y), max(lo.z, 0.0)), min(min(hi.x, hi.y), hi.z));
+}
+
+fn probe_sample(uv: vec2<f32>) -> vec4<f32> {
+    return textureSampleLevel(probe_color, linear_sampler, probe_safe_uv(uv), 0.0);
+}
+
+// The probe along the reflected ray from water point `p` in unit direction `r`.
+fn probe_along_ray(p: vec3<f32>, r: vec3<f32>) -> ProbeHit {
+    var out = ProbeHit(vec4<f32>(0.0), 0.0);
+    let m = vec3<f32>(1.0, -1.0, 1.0);
+    let o = p * m;
+    let d = r * m;
+    let span = probe_box_span(o, d);
+    if span.x >= span.y {
+        return out;
+    }
+    let steps = max(u32(probe.box_max.w), 1u);
+    let dt = (span.y - span.x) / f32(steps);
+    // A ray counts as meeting the surface when it is behind it by at most the thickness or
+    // the step's own length, whichever is larger.
+    let thickness = max(probe.params.y, dt);
+    var before = span.x;
+    var t = span.x;
+    var found = false;
+    for (var i = 0u; i <= steps; i++) {
+        t = span.x + f32(i) * dt;
+        let gap = probe_gap(o + t * d);
+        if gap >= 0.0 && gap <= thickness {
+            found = true;
+            break;
+        }
+        before = t;
+    }
+    if !found {
+        return out;
+    }
+    // Bisect between the last sample in front and the first behind.
+    var behind = t;
+    for (var i = 0u; i < steps / 2u; i++) {
+        let mid = 0.5 * (before + behind);
+        if probe_gap(o + mid * d) >= 0.0 {
+            behind = mid;
+        } else {
+            before = mid;
+        }
+    }
+    // A true crossing converges onto the surface; a ray that passed behind an edge converges
+    // onto the depth step there and stays far behind it.
+    if probe_gap(o + behind * d) > PROBE_CROSSING_GAP {
+        return out;
+    }
+    let s = probe_project(o + behind * d);
+    out.color = probe_sample(s.xy);
+    out.distance = behind;
+    return out;
+}
+
+// The peers' lookup: the probe at the water point's own projection, shifted by the wave
+// normal (three.js `Water`'s distortion with its example's scale, 3.7); the distance is to
+// the probe surface found there.
+fn probe_offset(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
+    var out = ProbeHit(vec4<f32>(0.0), 0.0);
+    let s = probe_project(p);
+    let uv = s.xy + n.xz * (0.001 + 1.0 / distance(p, eye)) * 3.7;
+    if !inside_unit_square(uv) {
+        return out;
+    }
+    let depth = textureLoad(probe_depth, probe_texel(uv), 0);
+    if depth >= 1.0 {
+        return out;
+    }
+    let w = probe.inv_view_proj * vec4<f32>(ndc_from_uv(uv), depth, 1.0);
+    out.color = probe_sample(uv);
+    out.distance = distance(w.xyz / w.w, p * vec3<f32>(1.0, -1.0, 1.0));
+    return out;
+}
+
+// The probe's answer for the water at `p` (normal `n`, reflected ray `r`, seen from `eye`).
+fn probe_reflection(p: vec3<f32>, n: vec3<f32>, r: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
+    if u32(probe.params.x) == PROBE_LOOKUP_OFFSET {
+        return probe_offset(p, n, eye);
+    }
+    return probe_along_ray(p, r);
+}
+

@@ -1,0 +1,249 @@
+//! The planar reflection probe: the boat drawn mirrored about the mean water plane, at
+//! reduced resolution through a frustum widened past the screen, for the water shading to
+//! fall back on where the trace has no answer (`docs/method.md`, "The planar fallback").
+//! The boat's own pipeline layout, mesh and textures are reused; only the uniforms (the
+//! probe's camera, the mirror) and the target differ.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use super::{color_attachment, depth_attachment, depth_state, opaque, uniform_buffer, BoatPass};
+use crate::camera::Camera;
+use crate::settings::{Fallback, PlanarSettings, SsrSettings};
+use crate::targets::{Target, DEPTH_FORMAT, SCENE_COLOR_FORMAT};
+use crate::uniforms::{BoatUniform, CameraUniform, LightUniform, ProbeUniform};
+
+/// The mean water plane the probe mirrors about (the waves' rest level).
+pub const PROBE_PLANE: f32 = 0.0;
+
+/// The probe's targets: premultiplied colour (alpha = coverage, cleared to transparent) and
+/// depth.
+pub struct ProbeTargets {
+    /// Width and height in pixels.
+    pub size: (u32, u32),
+    /// [`SCENE_COLOR_FORMAT`], cleared to transparent black.
+    pub color: Target,
+    /// [`DEPTH_FORMAT`], cleared to far.
+    pub depth: Target,
+}
+
+impl ProbeTargets {
+    /// Targets for an output of `size` ([`ProbeGrid`]).
+    pub fn new(device: &wgpu::Device, size: (u32, u32), planar: &PlanarSettings) -> Self {
+        let size = ProbeGrid::new(size, planar).size;
+        Self {
+            size,
+            color: Target::new(device, "ProbeTargets::color", size, SCENE_COLOR_FORMAT),
+            depth: Target::new(device, "ProbeTargets::depth", size, DEPTH_FORMAT),
+        }
+    }
+}
+
+/// The probe's texel grid for an output of `size`: the screen at `scale` (rounded, at least
+/// one texel) plus a border of whole texels on each side for the margin, so that the probe's
+/// texel centres fall on the screen's own sample grid (at scale 1, on its pixel centres: flat
+/// water then reads the probe exactly where its pixel lies, with no half-texel shift).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbeGrid {
+    /// Width and height in texels.
+    pub size: (u32, u32),
+    /// How much the probe's NDC shrinks the screen's, per axis: the screen's [-1, 1] is the
+    /// probe's [-s, s].
+    pub ndc_scale: (f32, f32),
+}
+
+impl ProbeGrid {
+    /// The grid for an output of `size` with `planar`'s scale and margin.
+    pub fn new(size: (u32, u32), planar: &PlanarSettings) -> Self {
+        let axis = |v: u32| {
+            let inner = ((v as f32 * planar.scale).round() as u32).max(1);
+            let border = (planar.margin * inner as f32 / 2.0).round() as u32;
+            (inner + 2 * border, inner as f32 / (inner + 2 * border) as f32)
+        };
+        let ((w, sx), (h, sy)) = (axis(size.0), axis(size.1));
+        Self { size: (w, h), ndc_scale: (sx, sy) }
+    }
+}
+
+/// What one frame of the probe needs.
+pub struct ProbeFrame<'a> {
+    /// The view's camera.
+    pub camera: &'a Camera,
+    /// Output size in pixels (for the aspect ratio).
+    pub size: (u32, u32),
+    /// The boat's object-to-world transform this frame.
+    pub model: Mat4,
+    /// The boat mesh's object-space bounds, `None` for an empty mesh.
+    pub bounds: Option<(Vec3, Vec3)>,
+    /// The boat's material.
+    pub material: &'a crate::scene::BoatMaterial,
+    /// Sun and ambient light.
+    pub light: &'a LightUniform,
+    /// The fallback and probe settings (and the trace's thickness, reused by the lookup).
+    pub ssr: &'a SsrSettings,
+}
+
+/// Draws the mirrored boat into [`ProbeTargets`].
+pub struct PlanarProbePass {
+    camera: wgpu::Buffer,
+    light: wgpu::Buffer,
+    boat: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl PlanarProbePass {
+    /// The probe's pipeline, on `boat`'s layouts.
+    pub fn new(device: &wgpu::Device, boat: &BoatPass) -> Self {
+        let camera = uniform_buffer::<CameraUniform>(device, "PlanarProbePass::camera");
+        let light = uniform_buffer::<LightUniform>(device, "PlanarProbePass::light");
+        let boat_uniform = uniform_buffer::<BoatUniform>(device, "PlanarProbePass::boat");
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("PlanarProbePass::bind_group"),
+            layout: boat.uniform_layout(),
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: camera.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: light.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: boat_uniform.as_entire_binding() },
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("PlanarProbePass::shader"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::planar_probe_module().into()),
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("PlanarProbePass::pipeline"),
+            layout: Some(boat.pipeline_layout()),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(BoatPass::vertex_layout())],
+            },
+            // The mirror flips the winding; the open hull is drawn from both sides anyway.
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_probe"),
+                compilation_options: Default::default(),
+                targets: &[opaque(SCENE_COLOR_FORMAT)],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { camera, light, boat: boat_uniform, bind_group, pipeline }
+    }
+
+    /// Uploads this frame's probe camera, light and mirrored boat; returns how the water
+    /// shading reads the probe (zeroed, the probe off, with [`Fallback::None`] or when no
+    /// part of the boat is above the plane).
+    pub fn prepare(&self, queue: &wgpu::Queue, frame: &ProbeFrame<'_>) -> ProbeUniform {
+        let (w, h) = frame.size;
+        let aspect = w.max(1) as f32 / h.max(1) as f32;
+        let grid = ProbeGrid::new(frame.size, &frame.ssr.planar);
+        let proj = probe_projection(frame.camera, aspect, grid.ndc_scale);
+        let camera = CameraUniform::with_projection(frame.camera, proj, w, h);
+        queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&camera));
+        queue.write_buffer(&self.light, 0, bytemuck::bytes_of(frame.light));
+        let boat = BoatUniform::new(frame.model, frame.camera, frame.material, Some(PROBE_PLANE));
+        queue.write_buffer(&self.boat, 0, bytemuck::bytes_of(&boat));
+        let on = frame.ssr.fallback == Fallback::Planar;
+        let Some(bounds) = frame.bounds.and_then(|b| mirrored_box(frame.model, b)).filter(|_| on) else {
+            return bytemuck::Zeroable::zeroed();
+        };
+        let view_proj = proj * frame.camera.view();
+        // glam's right-handed [0, 1] perspective: clip.z = a' z + b', clip.w = -z, so the view
+        // distance of NDC depth d is b' / (d + a') with a' = proj.z_axis.z, b' = proj.w_axis.z
+        // (both negative).
+        let (a, b) = (proj.z_axis.z, proj.w_axis.z);
+        ProbeUniform {
+            view_proj: view_proj.to_cols_array_2d(),
+            inv_view_proj: view_proj.inverse().to_cols_array_2d(),
+            box_min: bounds.0.extend(1.0).to_array(),
+            box_max: bounds.1.extend(frame.ssr.planar.steps as f32).to_array(),
+            params: [frame.ssr.planar.lookup.code() as f32, frame.ssr.thickness, a, b],
+        }
+    }
+
+    /// Clears `targets` and, when `on`, draws the mirrored boat into them. Recorded every
+    /// frame so that the pass is timed even when off (then it only clears).
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        boat: &BoatPass,
+        targets: &ProbeTargets,
+        on: bool,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("PlanarProbePass::pass"),
+            color_attachments: &[color_attachment(&targets.color.view, Some(wgpu::Color::TRANSPARENT))],
+            depth_stencil_attachment: depth_attachment(&targets.depth.view, true),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if on {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            boat.draw_textured(&mut pass);
+        }
+    }
+}
+
+/// The camera's projection with the frustum widened past each edge: NDC x and y scaled by
+/// `ndc_scale` ([`ProbeGrid::ndc_scale`]).
+pub fn probe_projection(camera: &Camera, aspect: f32, ndc_scale: (f32, f32)) -> Mat4 {
+    Mat4::from_scale(Vec3::new(ndc_scale.0, ndc_scale.1, 1.0)) * camera.projection(aspect)
+}
+
+/// The world bounding box of the boat's mirror image (object-space `bounds` under `model`,
+/// reflected about [`PROBE_PLANE`]); only what lies above the plane is reflected, so the box
+/// ends at the plane. `None` when nothing of the boat is above it.
+pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3)) -> Option<(Vec3, Vec3)> {
+    let (lo, hi) = bounds;
+    let corners = (0..8).map(|i| {
+        let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
+        model * Vec4::new(pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z), 1.0)
+    });
+    let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for c in corners {
+        min = min.min(c.truncate());
+        max = max.max(c.truncate());
+    }
+    if max.y <= PROBE_PLANE {
+        return None;
+    }
+    let mirror = |y: f32| 2.0 * PROBE_PLANE - y;
+    Some((Vec3::new(min.x, mirror(max.y), min.z), Vec3::new(max.x, mirror(min.y.max(PROBE_PLANE)), max.z)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_mirrored_box_ends_at_the_plane_and_flips() {
+        let model = Mat4::from_translation(Vec3::new(1.0, -0.5, 0.0));
+        let (lo, hi) = mirrored_box(model, (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 3.0, 2.0))).unwrap();
+        assert_eq!((lo, hi), (Vec3::new(0.0, -2.5, -2.0), Vec3::new(2.0, 0.0, 2.0)));
+        assert!(mirrored_box(Mat4::from_translation(Vec3::new(0.0, -5.0, 0.0)), (Vec3::ZERO, Vec3::ONE)).is_none());
+    }
+
+    #[test]
+    fn the_widened_frustum_holds_the_screen_inside_its_margin() {
+        let camera = Camera::default();
+        let p = probe_projection(&camera, 16.0 / 9.0, (0.8, 0.8));
+        let screen = camera.projection(16.0 / 9.0);
+        let x = Vec4::new(3.0, -1.0, -10.0, 1.0);
+        let (a, b) = (p * x, screen * x);
+        assert!(((a.x / a.w) * 1.25 - b.x / b.w).abs() < 1e-5);
+        assert!((a.z / a.w - b.z / b.w).abs() < 1e-6, "depth unchanged");
+        let grid = |size, scale, margin| ProbeGrid::new(size, &PlanarSettings { scale, margin, ..Default::default() });
+        assert_eq!(grid((1280, 720), 0.5, 0.0), ProbeGrid { size: (640, 360), ndc_scale: (1.0, 1.0) });
+        // 0.25 of the half-size past each edge: 80 and 45 texels.
+        assert_eq!(grid((1280, 720), 0.5, 0.25), ProbeGrid { size: (800, 450), ndc_scale: (0.8, 0.8) });
+        assert_eq!(grid((1, 1), 0.125, 2.0).size, (3, 3));
+    }
+}
