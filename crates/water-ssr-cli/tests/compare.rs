@@ -42,8 +42,9 @@ fn number(row: &Value, key: &str) -> f64 {
 /// projected water mesh: `(case, method, IoU, false-hit rate, missed-hit rate, FLIP over hit
 /// pixels)`. From above every reflected ray comes toward the eye, and Hi-Z hands those to the
 /// DDA: the two rows of `top-down` agree. (`hiz+half` runs too; its cost is judged by the mirror test and in
-/// `docs/quality.md`.)
-const MEASURED: [(&str, &str, f64, f64, f64, f64); 8] = [
+/// `docs/quality.md`.) On flat water the planar probe alone is the exact mirror; from above
+/// it is the peers' offset lookup, wrong wherever the waves tilt the rays.
+const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
     ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.185),
     ("calm", "dda", 0.915, 0.064, 0.045, 0.179),
@@ -52,6 +53,10 @@ const MEASURED: [(&str, &str, f64, f64, f64, f64); 8] = [
     ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
     ("top-down", "dda", 0.597, 0.089, 0.382, 0.381),
     ("top-down", "hiz", 0.597, 0.089, 0.382, 0.381),
+    ("calm", "hiz+planar", 0.981, 0.024, 0.000, 0.040),
+    ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
+    ("top-down", "hiz+planar", 0.912, 0.084, 0.042, 0.222),
+    ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
 /// few silhouette pixels between LLVM versions; 0.02 is about 2% of the hit pixels.
@@ -66,11 +71,11 @@ fn compare_on_calm_and_top_down() {
     let out = compare(&args);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "{stderr}");
-    assert!(stderr.contains("[1/10] calm") && stderr.contains("[10/10] top-down"), "a progress line per case and method: {stderr}");
+    assert!(stderr.contains("[1/14] calm") && stderr.contains("[14/14] top-down"), "a progress line per case and method: {stderr}");
     assert!(stdout.contains("| case | method | hit IoU |") && stdout.contains("| top-down | hiz |"), "the table: {stdout}");
 
     let rows: Vec<Value> = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    assert_eq!(rows.len(), 10, "one object per case and method");
+    assert_eq!(rows.len(), 14, "one object per case and method");
     for row in &rows {
         let fractions = [
             "iou",
@@ -119,6 +124,19 @@ fn compare_on_calm_and_top_down() {
     // The seed's Fig. 7: from above, the linear march's false hits; validation removes them.
     let seed_false = number(row("top-down", "linear"), "false_hit_rate");
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
+    // From above, the hull's outside is hidden from the camera: the planar fallback fills
+    // those misses (the rims of the heat map) without adding false hits. Measured: Hi-Z alone
+    // misses 38.2% with 8.9% false; with the fallback 4.2% and 8.4%, 77 of its 92
+    // unavoidable misses filled, 4 pixels made wrong.
+    let (bare, filled) = (row("top-down", "hiz"), row("top-down", "hiz+planar"));
+    let (missed, false_rate) = (number(filled, "missed_hit_rate"), number(filled, "false_hit_rate"));
+    assert!(missed <= 0.05, "top-down with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
+    assert!(false_rate <= number(bare, "false_hit_rate"), "the fallback must add no false hits on top-down: {false_rate:.3}");
+    let effect = &filled["fallback"];
+    let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
+    assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");
+    assert!(wrong <= 0.1 * fills, "top-down: {wrong} pixels made wrong for {fills} filled");
+    assert!(row("top-down", "hiz").get("fallback").is_none(), "no fallback figures without a fallback");
     // Hi-Z's fetches against the seed's march, at the seed's defaults.
     let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));
     let ratio = |key: &str| number(hiz, key) / number(linear, key);

@@ -44,6 +44,8 @@ struct DebugParams {
 // The min-depth pyramid and where its levels lie.
 @group(0) @binding(10) var<storage, read> pyramid: array<f32>;
 @group(0) @binding(11) var<uniform> pyramid_layout: PyramidLayout;
+// The planar probe's colour (premultiplied, alpha = coverage).
+@group(0) @binding(12) var probe_color: texture_2d<f32>;
 
 struct VertexOutput {
     @builtin(position) clip: vec4<f32>,
@@ -136,6 +138,9 @@ fn debug_color(uv: vec2<f32>) -> vec3<f32> {
     }
     if params.mode == VIEW_PYRAMID {
         return pyramid_grey(uv);
+    }
+    if params.mode == VIEW_PROBE {
+        return textureSampleLevel(probe_color, color_sampler, uv, 0.0).rgb;
     }
     let debug_texel = texel_of(uv, textureDimensions(aux));
     let a = textureLoad(aux, debug_texel, 0);

@@ -207,3 +207,29 @@ fn normals_of_flat_water_point_up() {
     let sideways = pixels(SIZE).filter(|&(x, y)| !water(x, y) && normals.pixel(x, y)[..3] != [0, 0, 0]);
     assert!(sideways.filter(|&(x, y)| decode(normals.pixel(x, y)).y.abs() < 0.5).count() > 10, "no sideways boat normals");
 }
+
+/// The probe view is the planar probe: with no margin, the exact mirror image of the boat
+/// (`render_planar_mirror`, the same camera and size); black with the fallback off.
+#[test]
+fn the_probe_view_shows_the_mirrored_boat() {
+    let ctx = context();
+    let mut scene = Scene::default();
+    scene.water = scene.water.flat();
+    let planar = water_ssr::PlanarSettings { margin: 0.0, ..Default::default() };
+    let on = SsrSettings { fallback: water_ssr::Fallback::Planar, planar, ..Default::default() };
+    let v = render_views(&ctx, scene.clone(), on);
+    let probe = &v.linear[view_index(DebugView::Probe)];
+    let mirror = water_ssr::mirror::render_planar_mirror(&ctx, &scene, &Camera::default(), 0.0, 0.0, SIZE).unwrap();
+    let (mut inter, mut union) = (0, 0);
+    for (x, y) in pixels(SIZE) {
+        let shown = probe.pixel(x, y)[..3].iter().any(|&c| c > 0);
+        let mirrored = mirror.pixel(x, y)[3] > 0.5;
+        inter += usize::from(shown && mirrored);
+        union += usize::from(shown || mirrored);
+    }
+    eprintln!("probe view against the mirror: {inter} of {union} pixels");
+    assert!(union > 200 && inter as f64 >= 0.97 * union as f64, "the probe view must be the mirror image: {inter} of {union}");
+    let off = render_views(&ctx, scene, SsrSettings::default());
+    let probe_off = &off.linear[view_index(DebugView::Probe)];
+    assert!(pixels(SIZE).all(|(x, y)| probe_off.pixel(x, y)[..3] == [0, 0, 0]), "without the fallback the probe is empty");
+}

@@ -3,14 +3,15 @@
 //! SSR off the same check must fail; the linear march's binary refinement must lower the
 //! error over the same pixels; a boat 40 m away seen from 0.5 m above the water must reflect
 //! with Hi-Z, and not with the linear march at its defaults (its reach is 12.8 m); tracing at
-//! half resolution costs little against full.
+//! half resolution costs little against full; the planar fallback reflects a boat mostly off
+//! screen, which Hi-Z alone cannot.
 
 mod common;
 
 use common::{context, mirror_cameras, render, save_failure, score, Frame, MirrorScore, SIZE};
 use glam::Vec3;
 use water_ssr::mirror::render_planar_mirror;
-use water_ssr::{Camera, HitValidation, Scene, SsrSettings, TraceMethod, TraceResolution};
+use water_ssr::{Camera, Fallback, HitValidation, Scene, SsrSettings, TraceMethod, TraceResolution};
 
 /// Hit-mask IoU every method must reach at every test camera.
 const MIN_IOU: f64 = 0.85;
@@ -307,5 +308,58 @@ fn the_off_screen_test_stops_the_edge_smear() {
     assert_eq!(added, 0, "the test only refuses samples, it can add no hit");
     // The stern leaves the screen on the left: the refused hits are where rays exit there.
     assert!(left * 10 >= refused.len() * 9, "{left} of {} refused hits lie in the left third", refused.len());
+    common::assert_clean(&ctx);
+}
+
+/// Share of the boat's pixels that `camera` leaves off screen: the boat drawn (scene colour
+/// coverage) through a frustum three times as wide, counted inside and outside the middle
+/// third, which is `camera`'s own view.
+fn off_screen_share(ctx: &water_ssr::GpuContext, scene: &Scene, camera: Camera) -> f64 {
+    let size = (3 * SIZE.0, 3 * SIZE.1);
+    let half = (camera.fov_y_deg.to_radians() / 2.0).tan();
+    let wide = Camera { fov_y_deg: 2.0 * (3.0 * half).atan().to_degrees(), ..camera };
+    let config = water_ssr::RendererConfig { size, output_format: water_ssr::OFFSCREEN_FORMAT, debug_outputs: false };
+    let mut renderer = water_ssr::Renderer::new(ctx, config, scene.clone(), SsrSettings::default()).unwrap();
+    let target = water_ssr::Offscreen::new(&ctx.device, size).unwrap();
+    target.render(ctx, &mut renderer, &water_ssr::FrameInput { camera: wide, time: 0.0 }).unwrap();
+    let coverage = water_ssr::readback::read_rgba16f(&ctx.device, &ctx.queue, &renderer.targets().scene_color.texture).unwrap();
+    let (mut inside, mut all) = (0usize, 0usize);
+    for y in 0..size.1 {
+        for x in 0..size.0 {
+            if coverage.pixel(x, y)[3] > 0.5 {
+                assert!(x > 0 && y > 0 && x + 1 < size.0 && y + 1 < size.1, "the boat must fit the wide view");
+                all += 1;
+                inside += usize::from((SIZE.0..2 * SIZE.0).contains(&x) && (SIZE.1..2 * SIZE.1).contains(&y));
+            }
+        }
+    }
+    1.0 - inside as f64 / all.max(1) as f64
+}
+
+/// The boat above the top edge of the frame, at least 80% of it off screen, its reflection on
+/// screen: the trace cannot reach what is not on screen, the planar fallback can
+/// (`docs/method.md`, "The planar fallback"). Measured: 87% off screen, Hi-Z alone IoU 0.081,
+/// with the fallback 1.000 (FLIP 0.004).
+#[test]
+fn the_planar_fallback_reflects_a_boat_mostly_off_screen() {
+    let ctx = context();
+    let scene = flat_scene();
+    // The default eye looking down at the water in front of the boat.
+    let camera = Camera { target: Vec3::new(0.0, -8.0, 0.0), ..Camera::default() };
+    let off = off_screen_share(&ctx, &scene, camera);
+    let mirror = render_planar_mirror(&ctx, &scene, &camera, 0.0, 0.0, SIZE).unwrap();
+    let hiz = render(&ctx, &scene, &SsrSettings::default(), camera, SIZE);
+    let planar = SsrSettings { fallback: Fallback::Planar, ..SsrSettings::default() };
+    let with = render(&ctx, &scene, &planar, camera, SIZE);
+    let (hiz_score, with_score) = (score(&hiz, &mirror), score(&with, &mirror));
+    eprintln!("{:.0}% of the boat off screen; hiz {hiz_score:?}; hiz+planar {with_score:?}", 100.0 * off);
+    if with_score.iou < 0.9 {
+        save_failure("mirror_off_screen_planar", &with, &mirror, &with_score);
+    }
+    let mirror_hits = mirror.data.chunks_exact(4).filter(|p| p[3] > 0.5).count();
+    assert!(mirror_hits > 300, "the mirror image must be large enough to judge: {mirror_hits} px");
+    assert!(off >= 0.8, "the boat must be at least 80% off screen: {:.0}%", 100.0 * off);
+    assert!(hiz_score.iou < 0.6, "Hi-Z alone must not reach the off-screen boat: IoU {:.3}", hiz_score.iou);
+    assert!(with_score.iou >= 0.9, "the planar fallback must: IoU {:.3}", with_score.iou);
     common::assert_clean(&ctx);
 }

@@ -39,11 +39,15 @@ pub enum DebugView {
     /// One level of the scene depth's min pyramid (the Hi-Z input), log scale like
     /// [`DebugView::Depth`]; [`DebugViewFrame::pyramid_level`] picks the level.
     Pyramid,
+    /// The planar probe of the fallback: the boat mirrored about the water plane through the
+    /// widened frustum (its margin included, so the view is the whole probe, squeezed), over
+    /// black; all black with the fallback off.
+    Probe,
 }
 
 impl DebugView {
     /// Every view, in menu order.
-    pub const ALL: [DebugView; 9] = [
+    pub const ALL: [DebugView; 10] = [
         DebugView::Final,
         DebugView::Reflection,
         DebugView::HitMask,
@@ -53,6 +57,7 @@ impl DebugView {
         DebugView::Depth,
         DebugView::Normals,
         DebugView::Pyramid,
+        DebugView::Probe,
     ];
 
     /// Short name for menus and command lines, e.g. `hit-mask`.
@@ -67,6 +72,7 @@ impl DebugView {
             DebugView::Depth => "depth",
             DebugView::Normals => "normals",
             DebugView::Pyramid => "pyramid",
+            DebugView::Probe => "probe",
         }
     }
 
@@ -82,6 +88,7 @@ impl DebugView {
             DebugView::Depth => "distance from the eye, log scale, white at 1 m to black at the far plane",
             DebugView::Normals => "world-space normals of the water and the scene, from their targets (up = green)",
             DebugView::Pyramid => "depth pyramid level (min depth per cell), log scale like the depth view",
+            DebugView::Probe => "the planar probe: the boat mirrored about the water plane, whole widened frustum; black when off",
         }
     }
 
@@ -92,7 +99,7 @@ impl DebugView {
 
     /// Whether the view reads the water pass's reflection layer and trace data.
     pub fn needs_debug_outputs(self) -> bool {
-        !matches!(self, DebugView::Final | DebugView::Depth | DebugView::Normals | DebugView::Pyramid)
+        !matches!(self, DebugView::Final | DebugView::Depth | DebugView::Normals | DebugView::Pyramid | DebugView::Probe)
     }
 
     fn code(self) -> u32 {
@@ -207,6 +214,7 @@ impl DebugViewPass {
                     count: None,
                 },
                 uniform_entry(11, wgpu::ShaderStages::FRAGMENT),
+                texture_entry(12, float, d2),
             ],
         });
         let pipeline = pipeline(device, &layout, output_format);
@@ -241,6 +249,7 @@ impl DebugViewPass {
                 wgpu::BindGroupEntry { binding: 9, resource: view(&water.surface_normal.view) },
                 wgpu::BindGroupEntry { binding: 10, resource: water.ssr.pyramid.buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 11, resource: water.ssr.pyramid.layout_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 12, resource: view(&renderer.probe_targets().color.view) },
             ],
         });
         DebugViewBindings { uniform, group }
