@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use water_ssr::scene::BoatMaterial;
 use water_ssr::{
-    Camera, Fallback, HitValidation, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod, TraceResolution,
-    WaterMeshKind, WaterSettings, Wave,
+    Camera, Fallback, HitValidation, PlanarSettings, ProbeLookup, Scene, SettingsError, SkySettings, SsrSettings, SunSettings, TraceMethod,
+    TraceResolution, WaterMeshKind, WaterSettings, Wave,
 };
 
 use crate::error::{SceneFileError, SceneFileErrorKind};
@@ -191,6 +191,47 @@ struct SsrFile {
     hiz_start_steps: Option<u32>,
     validation: Option<bool>,
     fallback: Option<FallbackFile>,
+    planar: Option<PlanarFile>,
+}
+
+/// `[ssr.planar]`: the planar fallback's probe.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanarFile {
+    scale: Option<f64>,
+    margin: Option<f64>,
+    steps: Option<u32>,
+    lookup: Option<LookupFile>,
+}
+
+/// `ssr.planar.lookup`: how the probe is read.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum LookupFile {
+    Ray,
+    Offset,
+}
+
+impl Table<PlanarSettings> for PlanarFile {
+    fn apply(self, d: &PlanarSettings) -> PlanarSettings {
+        PlanarSettings {
+            scale: pick(self.scale, d.scale),
+            margin: pick(self.margin, d.margin),
+            steps: self.steps.unwrap_or(d.steps),
+            lookup: match self.lookup {
+                Some(LookupFile::Ray) => ProbeLookup::Ray,
+                Some(LookupFile::Offset) => ProbeLookup::Offset,
+                None => d.lookup,
+            },
+        }
+    }
+    fn stating(p: &PlanarSettings) -> Self {
+        let lookup = match p.lookup {
+            ProbeLookup::Ray => LookupFile::Ray,
+            ProbeLookup::Offset => LookupFile::Offset,
+        };
+        Self { scale: exact(p.scale), margin: exact(p.margin), steps: Some(p.steps), lookup: Some(lookup) }
+    }
 }
 
 /// `ssr.fallback`: what fills the reflection where the trace has no answer.
@@ -555,7 +596,7 @@ impl Table<SsrSettings> for SsrFile {
                 None => d.validation,
             },
             fallback: self.fallback.map_or(d.fallback, Fallback::from),
-            planar: d.planar,
+            planar: merged(self.planar, &d.planar),
         }
     }
     fn stating(r: &SsrSettings) -> Self {
@@ -576,6 +617,7 @@ impl Table<SsrSettings> for SsrFile {
             hiz_start_steps: Some(r.hiz_start_steps),
             validation: Some(r.validation != HitValidation::off()),
             fallback: Some(r.fallback.into()),
+            planar: Some(PlanarFile::stating(&r.planar)),
         }
     }
 }
@@ -678,6 +720,10 @@ const COMMENTS: &[(&str, &str)] = &[
     ("ssr.max_iterations", "dda/hiz: loop iterations per ray, 1..8192"),
     ("ssr.hiz_start_steps", "hiz: single-texel steps before the traversal, 0..16"),
     ("ssr.fallback", "where the trace has no answer: \"none\" (the sky) or \"planar\" (a mirrored render of the boat)"),
+    ("ssr.planar.scale", "planar fallback: probe resolution, fraction of the output's per axis, 0.125..1"),
+    ("ssr.planar.margin", "planar fallback: frustum widening past each screen edge, fraction of the half-size, 0..2"),
+    ("ssr.planar.steps", "planar fallback: march steps along the mirrored ray, 1..64"),
+    ("ssr.planar.lookup", "planar fallback: \"ray\" (march the mirrored ray) or \"offset\" (the peers' normal offset)"),
     ("ssr.validation", "hit validation (off-screen, background, back-face, confidence, fades)"),
 ];
 

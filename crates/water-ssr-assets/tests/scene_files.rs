@@ -85,6 +85,8 @@ fn perturb(line: &str) -> String {
             "fixed" => "\"projected\"".to_owned(),
             "full" => "\"half\"".to_owned(),
             "half" => "\"full\"".to_owned(),
+            "none" => "\"planar\"".to_owned(),
+            "ray" => "\"offset\"".to_owned(),
             _ => "\"linear\"".to_owned(),
         },
         v if v.starts_with('[') => format!("[{}]", v.trim_matches(['[', ']']).split(',').map(num).collect::<Vec<_>>().join(", ")),

@@ -79,7 +79,8 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
         for (name, s) in passes {
             // The pyramid pass is empty unless the method is Hi-Z, and the upsample and the
             // retrace unless the trace is at half resolution: they may take no time.
-            let may_be_empty = name == "pyramid" || ((name == "upsample" || name == "retrace") && res == "full");
+            // The probe only clears its targets without the planar fallback.
+            let may_be_empty = name == "pyramid" || name == "probe" || ((name == "upsample" || name == "retrace") && res == "full");
             stats_ok(&format!("{m} {res} {name}"), s, !may_be_empty);
             sum += s["mean"].as_f64().unwrap();
         }
@@ -91,6 +92,39 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
             assert!((ratio - 1.0).abs() < 1e-12, "linear against itself: {ratio}");
         }
     }
+}
+
+/// `--fallback all` times Hi-Z without and with the planar fallback; the probe is a pass of
+/// its own in the JSON, and does work only with the fallback.
+#[test]
+fn bench_times_the_planar_probe_pass() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_bench_planar");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("bench.json");
+    #[rustfmt::skip]
+    let args = [
+        "--frames", "2", "--warmup", "1", "--width", "160", "--height", "90", "--method", "hiz", "--fallback", "all",
+        "--json", json.to_str().unwrap(),
+    ];
+    let out = bench(&args);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("| hiz | 160x90 | full | none |") && stdout.contains("| hiz | 160x90 | full | planar |"), "{stdout}");
+    let report: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let runs = report["runs"].as_array().unwrap();
+    let fallbacks: Vec<&str> = runs.iter().map(|r| r["fallback"].as_str().unwrap()).collect();
+    assert_eq!(fallbacks, ["none", "planar"]);
+    assert_eq!(runs.iter().map(|r| r["default"].as_bool().unwrap()).collect::<Vec<_>>(), [true, false], "the default is no fallback");
+    if report["source"] == "timestamps" {
+        let probe = &runs[1]["passes"]["probe"];
+        stats_ok("hiz planar probe", probe, true);
+        assert!(runs[0]["passes"]["probe"].is_object(), "the probe pass is listed without the fallback too");
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--fallback", "mirror"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--fallback") && stderr.contains("`mirror`") && stderr.contains("planar"), "{stderr}");
 }
 
 #[test]

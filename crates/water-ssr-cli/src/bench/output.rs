@@ -78,7 +78,8 @@ pub fn plot(path: &Path, runs: &[Run], adapter: &str) -> Result<(), PlotError> {
     chart.configure_mesh().x_desc("megapixels").y_desc("frame, median ms").draw().map_err(|e| fail(&e))?;
     let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for r in runs {
-        let key = format!("{} ({}, fallback {})", r.method, r.trace_res, r.fallback);
+        let fallback = if r.fallback == water_ssr::Fallback::None.name() { String::new() } else { format!(", {}", r.fallback) };
+        let key = format!("{} ({}{fallback})", r.method, r.trace_res);
         let point = (mpix(r), r.frame.median);
         match series.iter_mut().find(|(k, _)| *k == key) {
             Some((_, points)) => points.push(point),

@@ -51,6 +51,7 @@ pub const SHORTCUTS: &[(KeyCode, &str, Action, &str)] = &[
     (KeyCode::Digit7, "7", Action::DebugView(6), "debug view: depth"),
     (KeyCode::Digit8, "8", Action::DebugView(7), "debug view: normals"),
     (KeyCode::Digit9, "9", Action::DebugView(8), "debug view: depth pyramid"),
+    (KeyCode::Digit0, "0", Action::DebugView(9), "debug view: probe of the planar fallback"),
 ];
 
 /// Keys held to fly (fly mode): key, label, direction (x right, y up, z forward).
