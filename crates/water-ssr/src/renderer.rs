@@ -143,7 +143,7 @@ impl Renderer {
         let targets = SceneTargets::new(&device, config.size, config.debug_outputs)?;
         let boat = BoatPass::new(&device, &queue, &scene.boat, &scene.water_clip, config.output_format);
         let probe = PlanarProbePass::new(&device, &boat);
-        let probe_targets = ProbeTargets::new(&device, config.size, &ssr.planar);
+        let probe_targets = ProbeTargets::new(&device, config.size, &ssr);
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
         let water = WaterPass::new(&device, &queue, config.output_format);
         let water_bindings = bind_water(&device, &water, &targets, &sky, &probe_targets);
@@ -158,7 +158,7 @@ impl Renderer {
             return Ok(());
         }
         self.targets = SceneTargets::new(&self.device, size, self.config.debug_outputs)?;
-        self.probe_targets = ProbeTargets::new(&self.device, size, &self.ssr.planar);
+        self.probe_targets = ProbeTargets::new(&self.device, size, &self.ssr);
         self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.probe_targets);
         self.config.size = size;
         Ok(())
@@ -182,8 +182,8 @@ impl Renderer {
     /// Replaces the SSR settings after validating them.
     pub fn set_ssr(&mut self, ssr: SsrSettings) -> Result<(), SettingsError> {
         ssr.validate()?;
-        if (ssr.planar.scale, ssr.planar.margin) != (self.ssr.planar.scale, self.ssr.planar.margin) {
-            self.probe_targets = ProbeTargets::new(&self.device, self.config.size, &ssr.planar);
+        if (ssr.fallback, ssr.planar.scale, ssr.planar.margin) != (self.ssr.fallback, self.ssr.planar.scale, self.ssr.planar.margin) {
+            self.probe_targets = ProbeTargets::new(&self.device, self.config.size, &ssr);
             self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.probe_targets);
         }
         self.ssr = ssr;

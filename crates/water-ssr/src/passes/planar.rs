@@ -27,9 +27,10 @@ pub struct ProbeTargets {
 }
 
 impl ProbeTargets {
-    /// Targets for an output of `size` ([`ProbeGrid`]).
-    pub fn new(device: &wgpu::Device, size: (u32, u32), planar: &PlanarSettings) -> Self {
-        let size = ProbeGrid::new(size, planar).size;
+    /// Targets for an output of `size` ([`ProbeGrid`]); 1 x 1 with [`Fallback::None`], so that
+    /// a frame without the fallback neither holds nor clears a full-size probe.
+    pub fn new(device: &wgpu::Device, size: (u32, u32), ssr: &SsrSettings) -> Self {
+        let size = if ssr.fallback == Fallback::None { (1, 1) } else { ProbeGrid::new(size, &ssr.planar).size };
         Self {
             size,
             color: Target::new(device, "ProbeTargets::color", size, SCENE_COLOR_FORMAT),
