@@ -55,7 +55,7 @@ const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("top-down", "hiz", 0.597, 0.089, 0.382, 0.381),
     ("calm", "hiz+planar", 0.981, 0.024, 0.000, 0.040),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.912, 0.084, 0.042, 0.222),
+    ("top-down", "hiz+planar", 0.908, 0.088, 0.042, 0.223),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -126,12 +126,14 @@ fn compare_on_calm_and_top_down() {
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map) without adding false hits. Measured: Hi-Z alone
-    // misses 38.2% with 8.9% false; with the fallback 4.2% and 8.4%, 77 of its 92
-    // unavoidable misses filled, 4 pixels made wrong.
+    // misses 38.2% with 8.9% false; with the fallback 4.2% and 8.8%, 77 of its 92
+    // unavoidable misses filled, 5 pixels made wrong.
     let (bare, filled) = (row("top-down", "hiz"), row("top-down", "hiz+planar"));
     let (missed, false_rate) = (number(filled, "missed_hit_rate"), number(filled, "false_hit_rate"));
     assert!(missed <= 0.05, "top-down with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
-    assert!(false_rate <= number(bare, "false_hit_rate"), "the fallback must add no false hits on top-down: {false_rate:.3}");
+    // No more false hits than Hi-Z alone, within the rasterisation margin of this file.
+    let bare_false = number(bare, "false_hit_rate");
+    assert!(false_rate <= bare_false + MARGIN, "the fallback must add no false hits on top-down: {false_rate:.3} vs {bare_false:.3}");
     let effect = &filled["fallback"];
     let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
     assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");

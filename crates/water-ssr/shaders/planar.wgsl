@@ -28,6 +28,10 @@ struct Probe {
     params: vec4<f32>,
 };
 
+// Bisection steps after the march: the crossing is then known to 1/64 of a step, a centimetre
+// or so on the boats drawn here, well inside PROBE_CROSSING_GAP.
+const PROBE_BISECTIONS: u32 = 6u;
+
 // Metres a bisected crossing may stay behind the probe's surface: the bisection ends within a
 // few millimetres of a real crossing on the meshes drawn here.
 const PROBE_CROSSING_GAP: f32 = 0.1;
@@ -126,7 +130,7 @@ fn probe_along_ray(p: vec3<f32>, r: vec3<f32>) -> ProbeHit {
     }
     // Bisect between the last sample in front and the first behind.
     var behind = t;
-    for (var i = 0u; i < steps / 2u; i++) {
+    for (var i = 0u; i < PROBE_BISECTIONS; i++) {
         let mid = 0.5 * (before + behind);
         if probe_gap(o + mid * d) >= 0.0 {
             behind = mid;
