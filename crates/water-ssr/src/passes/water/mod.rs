@@ -17,7 +17,7 @@ use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTime
 use crate::scene::MeshView;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
-use crate::uniforms::{CameraUniform, LightUniform, WaterUniform};
+use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
 
 /// The textures the water pass reads, all of `size` except the environment.
 pub struct WaterInputs<'a> {
@@ -38,6 +38,10 @@ pub struct WaterInputs<'a> {
     /// The scene's triangles and which one each pixel shows, for the trace's exact hit test;
     /// `None` keeps the thickness test alone.
     pub triangles: Option<SceneTriangles<'a>>,
+    /// A planar reflection probe to fall back on where SSR has no answer: premultiplied
+    /// colour (filterable float, alpha = coverage) and `Depth32Float` depth, read as
+    /// [`WaterFrame::probe`] says (`docs/method.md`, "The planar fallback"); `None`: none.
+    pub probe: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
 }
 
 /// Everything the water pass keeps per set of [`WaterInputs`]: its intermediate targets
@@ -91,6 +95,8 @@ pub struct WaterFrame<'a> {
     pub sky: &'a SkySettings,
     /// Tracing settings.
     pub ssr: &'a SsrSettings,
+    /// How the shading reads [`WaterInputs::probe`]; zeroed: the fallback is off.
+    pub probe: &'a ProbeUniform,
 }
 
 /// Water mesh, Gerstner displacement, SSR and shading.
@@ -99,6 +105,7 @@ pub struct WaterPass {
     ssr: SsrPass,
     shade: WaterShadePass,
     no_clip: wgpu::TextureView,
+    no_probe: wgpu::TextureView,
 }
 
 impl WaterPass {
@@ -109,6 +116,7 @@ impl WaterPass {
             ssr: SsrPass::new(device),
             shade: WaterShadePass::new(device, output_format),
             no_clip: far_depth_texel(device, queue),
+            no_probe: super::texel_view(device, "WaterPass::no_probe", crate::targets::SCENE_COLOR_FORMAT, wgpu::TextureUsages::empty()),
         }
     }
 
@@ -143,6 +151,9 @@ impl WaterPass {
                 scene_color: inputs.scene_color,
                 scene_depth: inputs.scene_depth,
                 environment: inputs.environment,
+                // Without a probe: a transparent texel and the far-plane depth ("nothing").
+                probe_color: inputs.probe.map_or(&self.no_probe, |p| p.0),
+                probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.1),
             },
         );
         let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
@@ -157,7 +168,7 @@ impl WaterPass {
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
         self.surface.prepare(device, queue, (&camera, &water), &mesh);
         self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr);
-        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water);
+        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water, frame.probe);
     }
 
     /// Records the surface, the trace and the shading over `targets.color`.
