@@ -36,7 +36,6 @@ fn dda_pixel(ray: DdaRay, t: f32) -> vec2<f32> {
 
 // Whether the ray over [t - half, t + half] meets the surface stored at the pixel at t; the
 // gap is how far its nearest point lies behind that surface (0 when the interval spans it).
-// Only the thickness test: single pixels are also given the exact test (`dda_exact_test`).
 fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
     let pixel = dda_pixel(ray, t);
     let uv = pixel / screen_size();
@@ -57,15 +56,6 @@ fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
     return false;
 }
 
-// `dda_test` over the single pixel at t, then the exact test (ssr/exact.wgsl) there.
-fn dda_exact_test(ray: DdaRay, t: f32, hit: ptr<function, Hit>) -> bool {
-    if !dda_test(ray, t, 0.5, hit) {
-        return false;
-    }
-    (*hit).found = confirm_hit(ray.origin, ray.dir, texel_at((*hit).uv), hit);
-    return (*hit).found;
-}
-
 // Where in [lo, hi] the ray's depth equals `surface` (eye depth): -Q.z / k is a ratio of
 // affine functions of t, so the crossing solves a linear equation. Near the vanishing point
 // one step spans metres of depth, and its middle would misplace the hit.
@@ -77,24 +67,23 @@ fn dda_crossing(ray: DdaRay, surface: f32, lo: f32, hi: f32) -> f32 {
     return clamp(-(ray.q0.z + surface * ray.k0) / den, lo, hi);
 }
 
-// Refines the candidate `hit` of the stride ending at t: the first single pixel over the
-// stride that hits, exact-tested; without one, the candidate itself, exact-tested at its
-// pixel. False when the exact test refuses it: the march goes on.
-fn dda_refine(ray: DdaRay, t: f32, stride: f32, start: f32, hit: ptr<function, Hit>) -> bool {
-    if stride > 1.0 {
-        var fine = max(t - stride + 1.0, start);
-        var refined: Hit;
-        refined.fetches = (*hit).fetches;
-        while fine < t {
-            if dda_exact_test(ray, fine, &refined) {
-                *hit = refined;
-                return true;
-            }
-            fine += 1.0;
-        }
-        (*hit).fetches = refined.fetches;
+// Refines the candidate `hit` of the stride ending at t to the first single pixel over the
+// stride that passes the thickness test, if one does.
+fn dda_refine(ray: DdaRay, t: f32, stride: f32, start: f32, hit: ptr<function, Hit>) {
+    if stride <= 1.0 {
+        return;
     }
-    return confirm_hit(ray.origin, ray.dir, texel_at((*hit).uv), hit);
+    var fine = max(t - stride + 1.0, start);
+    var refined: Hit;
+    refined.fetches = (*hit).fetches;
+    while fine < t {
+        if dda_test(ray, fine, 0.5, &refined) {
+            *hit = refined;
+            return;
+        }
+        fine += 1.0;
+    }
+    (*hit).fetches = refined.fetches;
 }
 
 fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
@@ -142,15 +131,37 @@ fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
 
     var t = start;
     var iterations = 0u;
-    while t <= length_px && iterations < ssr.max_iterations {
-        iterations += 1u;
+    // As in ssr/hiz.wgsl: the march stops at each candidate, which the exact test judges once,
+    // out of the loop; a refused one resumes the march, up to MAX_REFUSALS times.
+    var refusals = 0u;
+    loop {
         var candidate: Hit;
-        candidate.fetches = hit.fetches;
-        if dda_test(ray, t, 0.5 * stride, &candidate) && dda_refine(ray, t, stride, start, &candidate) {
+        var found = false;
+        while t <= length_px && iterations < ssr.max_iterations {
+            iterations += 1u;
+            candidate = Hit();
+            candidate.fetches = hit.fetches;
+            if dda_test(ray, t, 0.5 * stride, &candidate) {
+                found = true;
+                break;
+            }
+            hit.fetches = candidate.fetches;
+            t += stride;
+        }
+        if !found {
+            break;
+        }
+        dda_refine(ray, t, stride, start, &candidate);
+        let confirmed = confirm_hit(ray.origin, ray.dir, texel_at(candidate.uv), &candidate);
+        hit.fetches = candidate.fetches;
+        if confirmed {
             hit = candidate;
             break;
         }
-        hit.fetches = candidate.fetches;
+        refusals += 1u;
+        if refusals >= MAX_REFUSALS {
+            break;
+        }
         t += stride;
     }
     if !hit.found {

@@ -19,6 +19,9 @@
 // Per triangle, the triangle across each edge (opposite each vertex): Mesh::triangle_neighbours.
 @group(1) @binding(8) var<storage, read> triangle_neighbours: array<u32>;
 
+// Candidates the exact test may refuse along one ray before the trace gives up on it.
+const MAX_REFUSALS: u32 = 4u;
+
 // What the exact test found around one candidate.
 struct ExactHit {
     // The answer below is proven: the ray meets a triangle, or passes beside the surface.

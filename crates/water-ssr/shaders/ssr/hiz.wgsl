@@ -30,12 +30,11 @@ fn hiz_level_size(level: u32) -> vec2<f32> {
     return vec2<f32>(pyramid_layout.levels[level].yz);
 }
 
-// Whether the ray at `p` lies behind the finest stored surface; fills `hit` when it does,
-// the gap is within the thickness and the exact test (ssr/exact.wgsl) does not prove that
-// the ray passed beside it. `exit_z` is the ray's depth where it leaves the texel: the gap is
-// measured from the ray's nearest depth over the texel, so that a ray toward the eye, which
-// crosses the surface inside the texel, has none. `origin` and `dir` are the view-space ray.
-fn hiz_finest_test(p: vec3<f32>, exit_z: f32, origin: vec3<f32>, dir: vec3<f32>, hit: ptr<function, Hit>) -> bool {
+// Whether the ray at `p` lies behind the finest stored surface; fills `hit` (a candidate
+// for the exact test) when it does and the gap is within the thickness. `exit_z` is the ray's
+// depth where it leaves the texel: the gap is measured from the ray's nearest depth over the
+// texel, so that a ray toward the eye, which crosses the surface inside the texel, has none.
+fn hiz_finest_test(p: vec3<f32>, exit_z: f32, hit: ptr<function, Hit>) -> bool {
     let uv = p.xy;
     let texel = texel_at(uv);
     let surface_z = pyramid_depth(vec2<u32>(texel), 0u);
@@ -47,7 +46,7 @@ fn hiz_finest_test(p: vec3<f32>, exit_z: f32, origin: vec3<f32>, dir: vec3<f32>,
     if gap <= ssr.thickness && surface_z < 1.0 {
         (*hit).uv = uv;
         (*hit).gap = max(gap, 0.0);
-        (*hit).found = confirm_hit(origin, dir, texel, hit);
+        (*hit).found = true;
     }
     return true;
 }
@@ -88,6 +87,13 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     let top = i32(ssr.pyramid_levels) - 1;
     var level = 0;
     var iterations = 0u;
+    // The march stops at each candidate, which the exact test then judges once, out of the
+    // loop: llvmpipe runs a branch for every pixel of a block when any of them takes it, and
+    // inside the loop that was every step (the trace cost 4.6x). A refused candidate resumes
+    // the march past its texel, up to MAX_REFUSALS times.
+    var refusals = 0u;
+    var resume = 0.0;
+    loop {
     while iterations < ssr.max_iterations && t <= span.y {
         iterations += 1u;
         let p = hiz_at(ray, t);
@@ -109,7 +115,8 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
                 t = max(t, t_plane);
                 if level == 0 {
                     let q = hiz_at(ray, t);
-                    if hiz_finest_test(q, q.z, origin, dir, &hit) && hit.found {
+                    if hiz_finest_test(q, q.z, &hit) && hit.found {
+                        resume = t_cell;
                         break;
                     }
                     t = t_cell;
@@ -126,13 +133,25 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
             }
         } else if level == 0 {
             // Behind the finest stored surface: a hit, or a pass behind a thick one.
-            if hiz_finest_test(p, hiz_at(ray, t_cell).z, origin, dir, &hit) && hit.found {
+            if hiz_finest_test(p, hiz_at(ray, t_cell).z, &hit) && hit.found {
+                resume = t_cell;
                 break;
             }
             t = t_cell;
         } else {
             level -= 1;
         }
+    }
+    if !hit.found || confirm_hit(origin, dir, texel_at(hit.uv), &hit) {
+        break;
+    }
+    hit.found = false;
+    refusals += 1u;
+    if refusals >= MAX_REFUSALS {
+        break;
+    }
+    t = resume;
+    level = 0;
     }
     if hit.found {
         hit.distance = select(length(unproject(hit.uv, hiz_at(ray, t).z) - origin), hit.exact_distance, hit.exact_distance > 0.0);
