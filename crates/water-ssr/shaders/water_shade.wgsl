@@ -69,8 +69,10 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     // The probe fills what the trace leaves: a miss, a doubtful hit, a hit's partial coverage
     // (nothing where the trace's weight is 1). The test is on the uniform alone: with a
     // per-pixel condition around the lookup's loop, llvmpipe (LLVM 15) crashed compiling or
-    // running the shader.
-    if probe_on() {
+    // running the shader. PROBE_COMPILED (generated, one pipeline each way) compiles the
+    // lookup out when the fallback is off: under the uniform test alone it still doubled the
+    // pass on llvmpipe.
+    if PROBE_COMPILED && probe_on() {
         let p = probe_reflection(world, n, r, camera.eye.xyz);
         // Where both find the same point, the probe's colour is the right one: it was shaded
         // seen from the mirrored eye, where the reflected rays come from, while the scene

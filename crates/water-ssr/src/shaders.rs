@@ -112,9 +112,11 @@ pub fn water_surface_module() -> String {
     module(&[COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
 }
 
-/// Complete module source of the water shading pass.
-pub fn water_shade_module() -> String {
-    module(&[COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
+/// Complete module source of the water shading pass; without `probe` the planar fallback's
+/// lookup is compiled out (under a uniform test alone it doubled the pass on llvmpipe).
+pub fn water_shade_module(probe: bool) -> String {
+    let compiled = format!("const PROBE_COMPILED: bool = {probe};\n");
+    module(&[&compiled, COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
 }
 
 /// Complete module source of the trace pass for `method`: every method's file, and the
@@ -149,7 +151,8 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("planar_probe".to_owned(), planar_probe_module()),
         ("sky".to_owned(), sky_module()),
         ("water_surface".to_owned(), water_surface_module()),
-        ("water_shade".to_owned(), water_shade_module()),
+        ("water_shade".to_owned(), water_shade_module(false)),
+        ("water_shade_probe".to_owned(), water_shade_module(true)),
         ("pyramid".to_owned(), pyramid_module()),
         ("debug_view".to_owned(), debug_view_module()),
     ];

@@ -42,8 +42,17 @@ pub struct WaterShadePass {
     uniform_group: wgpu::BindGroup,
     input_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
-    pipeline: wgpu::RenderPipeline,
-    debug_pipeline: wgpu::RenderPipeline,
+    /// With the planar fallback's lookup compiled in, and without it.
+    with_probe: ShadePipelines,
+    without_probe: ShadePipelines,
+    /// Whether this frame's probe uniform turns the fallback on.
+    probe_on: bool,
+}
+
+/// The shading pipelines of one shader variant: into the output, and with the debug outputs.
+struct ShadePipelines {
+    main: wgpu::RenderPipeline,
+    debug: wgpu::RenderPipeline,
 }
 
 impl WaterShadePass {
@@ -92,22 +101,22 @@ impl WaterShadePass {
             bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
             immediate_size: 0,
         });
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("WaterShadePass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::water_shade_module().into()),
-        });
         let debug_targets = [opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
+        let pipelines = |probe: bool| {
+            let label = |name: &str| format!("WaterShadePass::{name}{}", if probe { "_probe" } else { "" });
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(&label("shader")),
+                source: wgpu::ShaderSource::Wgsl(crate::shaders::water_shade_module(probe).into()),
+            });
+            ShadePipelines {
+                main: fullscreen_pipeline(device, &label("pipeline"), &layout, &module, "fs_main", &[opaque(output_format)], WATER),
+                debug: fullscreen_pipeline(device, &label("debug_pipeline"), &layout, &module, "fs_debug", &debug_targets, WATER),
+            }
+        };
         Self {
-            pipeline: fullscreen_pipeline(device, "WaterShadePass::pipeline", &layout, &module, "fs_main", &[opaque(output_format)], WATER),
-            debug_pipeline: fullscreen_pipeline(
-                device,
-                "WaterShadePass::debug_pipeline",
-                &layout,
-                &module,
-                "fs_debug",
-                &debug_targets,
-                WATER,
-            ),
+            with_probe: pipelines(true),
+            without_probe: pipelines(false),
+            probe_on: false,
             camera,
             light,
             water,
@@ -140,7 +149,15 @@ impl WaterShadePass {
     }
 
     /// Uploads this frame's uniforms; a zeroed `probe` leaves the fallback off.
-    pub fn prepare(&self, queue: &wgpu::Queue, camera: &CameraUniform, light: &LightUniform, water: &WaterUniform, probe: &ProbeUniform) {
+    pub fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        camera: &CameraUniform,
+        light: &LightUniform,
+        water: &WaterUniform,
+        probe: &ProbeUniform,
+    ) {
+        self.probe_on = probe.box_min[3] > 0.5;
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
         queue.write_buffer(&self.probe, 0, bytemuck::bytes_of(probe));
         queue.write_buffer(&self.light, 0, bytemuck::bytes_of(light));
@@ -171,7 +188,8 @@ impl WaterShadePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(if debug.is_some() { &self.debug_pipeline } else { &self.pipeline });
+        let pipelines = if self.probe_on { &self.with_probe } else { &self.without_probe };
+        pass.set_pipeline(if debug.is_some() { &pipelines.debug } else { &pipelines.main });
         pass.set_bind_group(0, &self.uniform_group, &[]);
         pass.set_bind_group(1, group, &[]);
         pass.draw(0..3, 0..1);
