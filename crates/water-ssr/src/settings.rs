@@ -162,11 +162,13 @@ pub struct HitValidation {
     /// `(1 - smoothstep(0, thickness, gap))^2`, `gap` the depth difference in metres.
     pub confidence: bool,
     /// Check each hit the thickness test accepts against the scene's triangles: the ray must
-    /// meet the triangle shown at the hit pixel or at one of its four neighbours, and the hit
-    /// moves to it. This refuses rays that pass beside a thin surface or just past an edge
-    /// (`docs/method.md`, "Exact hits"). Dda and Hi-Z only; needs triangle ids (the device's
-    /// `primitive_index` and [`crate::passes::SceneTriangles`]), and without them does nothing.
-    /// Costs five id reads and up to five triangle tests per candidate hit.
+    /// meet a triangle shown in the 3x3 pixels around the hit, or one a short walk over the
+    /// mesh reaches from there, and the hit moves to it; a ray proven to pass beside the
+    /// surface is refused and the march goes on (`docs/method.md`, "Exact hits"). This
+    /// refuses rays that pass beside a thin surface or just past an edge. Dda and Hi-Z only;
+    /// needs triangle ids (the device's `primitive_index` and
+    /// [`crate::passes::SceneTriangles`]), and without them does nothing. Costs nine id reads
+    /// and up to nine triangle tests per candidate hit, then up to eight for the walk.
     pub exact: bool,
     /// Fade hits within this fraction of the screen size from its edge, in [0, 0.5]; 0 = off,
     /// the default: against the reference the fade only removes right answers (a boat cut by

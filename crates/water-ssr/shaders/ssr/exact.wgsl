@@ -4,8 +4,8 @@
 // (a thin mast, a flag seen edge-on, the rim of the hull) it lies behind that sample, and the
 // thickness test cannot tell whether it passed behind the surface or beside it. The scene pass
 // writes which triangle each pixel shows (1 + its index, 0 = unknown); at a candidate hit the
-// ray is intersected with the triangles shown at that pixel and its four neighbours, and the
-// nearest one it meets is the hit. When it meets none of them, a short walk over the mesh
+// ray is intersected with the triangles shown in the 3x3 pixels around it, and the nearest
+// one it meets is the hit. When it meets none of them, a short walk over the mesh
 // from the one seen (across the edge toward where the ray crosses its plane) finds the
 // triangle the ray meets, or shows that it passes beside the surface: past an open edge, or
 // outside a convex one.
@@ -71,8 +71,9 @@ fn ray_triangle(origin: vec3<f32>, dir: vec3<f32>, id: u32) -> TriangleTest {
     let inv = 1.0 / det;
     let s = origin - a;
     let q = cross(s, e1);
-    let bary = vec3<f32>(0.0, dot(s, p) * inv, dot(dir, q) * inv);
-    let w = vec3<f32>(1.0 - bary.y - bary.z, bary.y, bary.z);
+    let u = dot(s, p) * inv;
+    let v = dot(dir, q) * inv;
+    let w = vec3<f32>(1.0 - u - v, u, v);
     out.t = dot(e2, q) * inv;
     out.crosses = out.t > 0.0;
     out.inside = out.crosses && all(w >= vec3<f32>(-1e-6));

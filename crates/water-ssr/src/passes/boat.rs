@@ -164,7 +164,6 @@ pub struct BoatPass {
     mesh: Option<GpuMesh>,
     clip: Option<GpuMesh>,
     textures: BoatTextures,
-    triangle_ids: bool,
 }
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
@@ -254,7 +253,6 @@ impl BoatPass {
             clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
             mesh: GpuMesh::new(device, mesh, "BoatPass::mesh", wgpu::BufferUsages::STORAGE),
             clip: GpuMesh::new(device, clip, "BoatPass::clip", wgpu::BufferUsages::empty()),
-            triangle_ids,
             textures: BoatTextures::new(device, queue, &texture_layout, &mesh.textures),
             camera,
             light,
@@ -311,12 +309,6 @@ impl BoatPass {
             neighbours: mesh.neighbours.as_ref()?,
             model: wgpu::BufferBinding { buffer: &self.boat, offset: 0, size: std::num::NonZeroU64::new(64) },
         })
-    }
-
-    /// Whether the scene pass writes triangle ids (the device has `primitive_index`); without
-    /// them the trace keeps its thickness test.
-    pub fn writes_triangle_ids(&self) -> bool {
-        self.triangle_ids
     }
 
     /// The offscreen scene: clears `color` (Rgba16Float) to transparent black, `normal`

@@ -40,6 +40,7 @@ pub struct SsrInputs<'a> {
 }
 
 /// A mesh's triangles as the exact hit test reads them (`docs/method.md`, "Exact hits").
+#[derive(Clone)]
 pub struct TriangleBuffers<'a> {
     /// Vertices in [`crate::scene::Vertex`] layout, object space; `STORAGE` usage.
     pub vertices: &'a wgpu::Buffer,
@@ -52,6 +53,7 @@ pub struct TriangleBuffers<'a> {
 }
 
 /// The scene's triangles, for the exact hit test: which one each pixel shows, and the mesh.
+#[derive(Clone)]
 pub struct SceneTriangles<'a> {
     /// `R32Uint`, of the output's size: 1 + the index of the triangle seen, 0 where none is
     /// known (the test then keeps the thickness test there).

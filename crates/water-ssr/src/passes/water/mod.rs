@@ -13,7 +13,7 @@ use shade::{ShadeInputs, WaterShadePass};
 use surface::{SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
-use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TriangleBuffers};
+use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
 use crate::scene::MeshView;
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
@@ -130,15 +130,7 @@ impl WaterPass {
             scene_normal: inputs.scene_normal,
             surface_position: &surface_position.view,
             surface_normal: &surface_normal.view,
-            triangles: inputs.triangles.as_ref().map(|t| SceneTriangles {
-                ids: t.ids,
-                buffers: TriangleBuffers {
-                    vertices: t.buffers.vertices,
-                    indices: t.buffers.indices,
-                    neighbours: t.buffers.neighbours,
-                    model: t.buffers.model.clone(),
-                },
-            }),
+            triangles: inputs.triangles.clone(),
         };
         let ssr = self.ssr.targets(device, &ssr_inputs, size);
         let shade_group = self.shade.bind(
