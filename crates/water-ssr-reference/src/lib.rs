@@ -39,6 +39,8 @@ pub mod trace;
 pub mod triangles;
 pub mod water;
 
-pub use metrics::{compare, fallback_effect, Comparison, FallbackEffect, GpuFrame, HitClass, Metrics, MetricsConfig, MetricsError};
+pub use metrics::{
+    compare, fallback_effect, mean_flip_rgba8, Comparison, FallbackEffect, GpuFrame, HitClass, Metrics, MetricsConfig, MetricsError,
+};
 pub use suite::{Case, Suite, SuiteError};
 pub use trace::{render, HitVisibility, Pixel, PixelKind, ReferenceImage, RenderError};

@@ -300,6 +300,19 @@ fn masked_rgb(rgba: &[u8], domain: &[bool]) -> Vec<u8> {
     rgba.chunks_exact(4).zip(domain).flat_map(|(p, &d)| if d { [p[0], p[1], p[2]] } else { [0; 3] }).collect()
 }
 
+/// Mean FLIP of two sRGB RGBA8 images of one size over every pixel (alpha ignored), with
+/// FLIP's default observer: [`Comparison`]'s final-image FLIP without the water domain, for
+/// images of the same view from two renderers (the web test: the browser against `render`).
+pub fn mean_flip_rgba8(reference: &Image<u8>, test: &Image<u8>) -> Result<f64, MetricsError> {
+    let (w, h) = (reference.width, reference.height);
+    if (test.width, test.height) != (w, h) {
+        return Err(MetricsError::SizeMismatch { what: "image", expected: (w, h), got: (test.width, test.height) });
+    }
+    let everywhere = vec![true; (w * h) as usize];
+    let (r, t) = (masked_rgb(&reference.data, &everywhere), masked_rgb(&test.data, &everywhere));
+    Ok(mean(&flip_map(w, h, &r, &t, &everywhere, nv_flip::DEFAULT_PIXELS_PER_DEGREE), everywhere.len()))
+}
+
 fn flip_map(w: u32, h: u32, reference: &[u8], test: &[u8], domain: &[bool], ppd: f32) -> Vec<f32> {
     let map = nv_flip::flip(nv_flip::FlipImageRgb8::with_data(w, h, reference), nv_flip::FlipImageRgb8::with_data(w, h, test), ppd);
     map.to_vec().into_iter().zip(domain).map(|(e, &d)| if d { e } else { 0.0 }).collect()
@@ -354,6 +367,18 @@ mod tests {
 
     fn image<T: Copy>(w: u32, h: u32, px: &[[T; 4]]) -> Image<T> {
         Image { width: w, height: h, data: px.iter().flatten().copied().collect() }
+    }
+
+    #[test]
+    fn mean_flip_of_whole_images_is_zero_for_equal_ones_and_grows_with_the_difference() {
+        let grey = image(8, 8, &[[128u8, 128, 128, 255]; 64]);
+        let mut one_white = grey.clone();
+        one_white.data[..4].copy_from_slice(&[255, 255, 255, 255]);
+        let white = image(8, 8, &[[255u8, 255, 255, 255]; 64]);
+        assert_eq!(mean_flip_rgba8(&grey, &grey).unwrap(), 0.0);
+        let (small, large) = (mean_flip_rgba8(&grey, &one_white).unwrap(), mean_flip_rgba8(&grey, &white).unwrap());
+        assert!(0.0 < small && small < large, "{small} {large}");
+        assert!(mean_flip_rgba8(&grey, &image(4, 4, &[[0u8; 4]; 16])).is_err(), "sizes differ");
     }
 
     #[test]

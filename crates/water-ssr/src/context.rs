@@ -35,16 +35,26 @@ impl GpuContext {
         Self::with_instance(wgpu::Instance::new(desc), None)
     }
 
-    /// A context on `instance` whose adapter can present to `surface` when one is given.
+    /// A context on `instance` whose adapter can present to `surface` when one is given;
+    /// blocks until the GPU answers ([`Self::with_instance_async`] where that cannot be done,
+    /// as in a web page).
     pub fn with_instance(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Self, ContextError> {
-        let adapter = pollster::block_on(choose_adapter(&instance, surface))?;
+        pollster::block_on(Self::with_instance_async(instance, surface))
+    }
+
+    /// [`Self::with_instance`] without blocking: a browser hands out its adapter and device
+    /// asynchronously.
+    pub async fn with_instance_async(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Self, ContextError> {
+        let adapter = choose_adapter(&instance, surface).await?;
         let features = adapter.features() & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::PRIMITIVE_INDEX);
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("GpuContext::device"),
-            required_features: features,
-            required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
-            ..Default::default()
-        }))?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("GpuContext::device"),
+                required_features: features,
+                required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await?;
         let errors = Arc::new(AtomicUsize::new(0));
         let counter = errors.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
