@@ -40,14 +40,6 @@ impl CameraArgs {
     }
 }
 
-/// `camera` as the options that place it (`--eye x,y,z --target x,y,z --fov DEG`), to paste
-/// into `water-ssr render` or `view`. Rust prints the shortest decimal that parses back to the
-/// same `f32`, so the pasted options give exactly this camera.
-pub fn camera_options(camera: &Camera) -> String {
-    let v = |v: Vec3| format!("{},{},{}", v.x, v.y, v.z);
-    format!("--eye {} --target {} --fov {}", v(camera.eye), v(camera.target), camera.fov_y_deg)
-}
-
 /// Parses a tracing method name.
 pub fn parse_method(s: &str) -> Result<TraceMethod, String> {
     TraceMethod::from_name(s).ok_or_else(|| {
@@ -194,6 +186,7 @@ mod tests {
 
     #[test]
     fn printed_camera_options_parse_back_to_the_same_camera() {
+        use water_ssr_viewer::camera_options;
         #[derive(clap::Parser)]
         struct Cli {
             #[command(flatten)]

@@ -48,10 +48,9 @@ fn quiet_headless_vulkan() {
     }
 }
 
-/// An error caused by the user's input: reported in one line with exit code 2.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct UsageError(pub String);
+/// An error caused by the user's input: reported in one line with exit code 2. The viewer's
+/// type, so that what the viewer refuses counts as a usage error too.
+pub use water_ssr_viewer::UsageError;
 
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();

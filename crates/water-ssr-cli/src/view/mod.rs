@@ -1,28 +1,14 @@
 //! `water-ssr view` (and `water-ssr` alone): the scene in a window, through the same
 //! [`water_ssr::Renderer`] as `render`, with an egui settings panel, orbit and fly cameras,
-//! debug views and a split-screen A/B comparison.
-//!
-//! Layout: [`app`] owns the winit event loop and turns events into calls on [`viewer`],
-//! which owns the window's GPU state ([`surface`]), the scene renderers ([`scene`]), the
-//! panel ([`panel`]), the camera ([`camera`]) and the statistics ([`stats`]); [`frame`]
-//! draws a frame, [`overlay`] what egui puts over the 3D view, [`keys`] lists the controls.
-
-mod app;
-mod camera;
-mod frame;
-mod keys;
-mod overlay;
-mod panel;
-mod scene;
-mod screenshot;
-mod stats;
-mod surface;
-mod viewer;
+//! debug views and a split-screen A/B comparison. The viewer itself is the
+//! `water-ssr-viewer` crate, which the web build shares; this module is its command line.
 
 use std::path::PathBuf;
 
 use clap::{Args, FromArgMatches};
 use water_ssr::passes::debug_view::DebugView;
+
+use water_ssr_viewer::{no_display, SplitPreset, ViewerOptions, ViewerScene};
 
 use crate::args::{CameraArgs, SsrArgs};
 use crate::output::check_writable;
@@ -58,7 +44,7 @@ pub struct ViewArgs {
     pub debug_view: DebugView,
     /// Start in split-screen A/B mode; B is A with this change: seed (the linear march
     /// without hit validation, the default), no-refine, no-ssr or same.
-    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "seed")]
+    #[arg(long, value_parser = parse_split, num_args = 0..=1, default_missing_value = "seed")]
     pub split: Option<SplitPreset>,
     /// Present without waiting for vertical sync (V toggles it).
     #[arg(long)]
@@ -99,33 +85,12 @@ impl Default for ViewArgs {
     }
 }
 
-/// What side B of the split screen changes relative to side A.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SplitPreset {
-    /// The seed's method: the linear march without hit validation (A's other settings).
-    Seed,
-    /// A without the binary-search refinement (the seed's Fig. 5; the linear march only).
-    NoRefine,
-    /// A with SSR off: sky reflections only.
-    NoSsr,
-    /// The same settings as A, to edit B from there.
-    Same,
-}
-
-impl SplitPreset {
-    /// B's settings for A's `ssr`.
-    pub fn apply(self, ssr: &water_ssr::SsrSettings) -> water_ssr::SsrSettings {
-        match self {
-            SplitPreset::Seed => water_ssr::SsrSettings {
-                method: water_ssr::TraceMethod::Linear,
-                validation: water_ssr::HitValidation::off(),
-                ..ssr.clone()
-            },
-            SplitPreset::NoRefine => water_ssr::SsrSettings { refine: false, ..ssr.clone() },
-            SplitPreset::NoSsr => water_ssr::SsrSettings { enabled: false, ..ssr.clone() },
-            SplitPreset::Same => ssr.clone(),
-        }
-    }
+/// Parses a split preset name.
+fn parse_split(s: &str) -> Result<SplitPreset, String> {
+    SplitPreset::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = SplitPreset::ALL.iter().map(|p| p.name()).collect();
+        format!("unknown split preset `{s}`; one of: {}", names.join(", "))
+    })
 }
 
 pub(crate) fn parse_debug_view(s: &str) -> Result<DebugView, String> {
@@ -143,31 +108,34 @@ pub fn run(a: ViewArgs) -> anyhow::Result<()> {
         check_writable(path, a.force)?;
     }
     require_display()?;
-    app::run(a, resolved)
+    let crate::scene_args::ResolvedScene { scene, camera, ssr } = resolved;
+    water_ssr_viewer::run(options(&a), ViewerScene { scene, camera, ssr })
+}
+
+/// The viewer's options for these command-line options.
+fn options(a: &ViewArgs) -> ViewerOptions {
+    ViewerOptions {
+        width: a.width,
+        height: a.height,
+        fixed_size: false,
+        frames: a.frames,
+        screenshot: a.screenshot.clone(),
+        force: a.force,
+        hide_panel: a.hide_panel,
+        debug_view: a.debug_view,
+        split: a.split,
+        no_vsync: a.no_vsync,
+        render_scale: a.render_scale,
+        time: a.time,
+        paused: a.paused,
+        resize_storm: a.resize_storm,
+        stats: a.stats.clone(),
+        lose_device_after: a.lose_device_after,
+    }
 }
 
 fn check_args(a: &ViewArgs) -> Result<(), UsageError> {
-    if a.width == 0 || a.height == 0 || a.width > 16384 || a.height > 16384 {
-        return Err(UsageError(format!("window size {}x{} is not allowed: --width and --height must be in 1..16384", a.width, a.height)));
-    }
-    if a.frames == Some(0) {
-        return Err(UsageError("--frames must be at least 1".into()));
-    }
-    if !(a.render_scale.is_finite() && (0.25..=1.0).contains(&a.render_scale)) {
-        return Err(UsageError(format!("--render-scale {} is not allowed: it must be in 0.25..1", a.render_scale)));
-    }
-    if !a.time.is_finite() {
-        return Err(UsageError(format!("--time {} is not a finite number of seconds", a.time)));
-    }
-    Ok(())
-}
-
-/// The message for a machine where no window can open.
-pub(crate) fn no_display(detail: &str) -> UsageError {
-    UsageError(format!(
-        "cannot open a window: {detail}. The viewer needs a display; to render without one, use \
-         `water-ssr render --out image.png` (see `water-ssr render --help`)"
-    ))
+    options(a).check()
 }
 
 /// Fails early, with the message pointing to `render`, where Linux has neither X11 nor Wayland.
@@ -202,6 +170,7 @@ mod tests {
         assert_eq!((d.width, d.height, d.frames, d.render_scale), (1280, 720, None, 1.0));
         assert_eq!((d.debug_view, d.split, d.hide_panel, d.no_vsync), (DebugView::Final, None, false, false));
         check_args(&d).unwrap();
+        assert_eq!(options(&d), ViewerOptions::default(), "the viewer's defaults are a bare `water-ssr view`'s");
     }
 
     #[test]
@@ -216,20 +185,5 @@ mod tests {
         for bad in [&["--frames", "0"][..], &["--width", "0"], &["--render-scale", "2"], &["--time", "inf"]] {
             assert!(check_args(&parse(bad).unwrap()).is_err(), "{bad:?}");
         }
-    }
-
-    #[test]
-    fn split_presets_change_only_what_they_say() {
-        let a = water_ssr::SsrSettings::default();
-        assert_eq!(SplitPreset::NoRefine.apply(&a), water_ssr::SsrSettings { refine: false, ..a.clone() });
-        assert_eq!(SplitPreset::NoSsr.apply(&a), water_ssr::SsrSettings { enabled: false, ..a.clone() });
-        assert_eq!(SplitPreset::Same.apply(&a), a);
-        assert_eq!(SplitPreset::Seed.apply(&a), water_ssr::SsrSettings::seed());
-    }
-
-    #[test]
-    fn no_display_message_points_to_render() {
-        let msg = no_display("test").to_string();
-        assert!(msg.contains("water-ssr render"), "{msg}");
     }
 }

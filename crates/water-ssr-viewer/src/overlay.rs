@@ -5,8 +5,8 @@ use egui::{Align2, Color32, FontId, Id, Order, Pos2, Rect, Sense, Stroke, Vec2};
 use water_ssr::passes::debug_view::DebugView;
 use water_ssr::{HitValidation, SsrSettings, TraceMethod};
 
-use super::keys::{OTHER_CONTROLS, SHORTCUTS};
-use super::panel::PanelState;
+use crate::keys::{OTHER_CONTROLS, SHORTCUTS};
+use crate::panel::PanelState;
 
 /// Draws the overlays over `viewport` (egui points) in the root `ui`.
 pub fn show(ui: &mut egui::Ui, panel: &mut PanelState, viewport: Rect, status: Option<&str>) {

@@ -1,5 +1,6 @@
-//! The winit event loop: creates the [`Viewer`] when the application resumes and forwards
-//! events to it; the first error ends the loop and is returned by [`run`].
+//! The native winit event loop: creates the [`Viewer`] when the application resumes and
+//! forwards events to it; the first error ends the loop and is returned by [`run`]. The web's
+//! loop is in `web.rs`.
 
 use anyhow::Context;
 use winit::application::ApplicationHandler;
@@ -7,19 +8,18 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::WindowId;
 
-use super::viewer::{Flow, Viewer};
-use super::{no_display, ViewArgs};
-use crate::scene_args::ResolvedScene;
+use crate::viewer::{Flow, Viewer};
+use crate::{no_display, ViewerOptions, ViewerScene};
 
 struct App {
-    args: ViewArgs,
-    scene: Option<ResolvedScene>,
+    args: ViewerOptions,
+    scene: Option<ViewerScene>,
     viewer: Option<Viewer>,
     result: anyhow::Result<()>,
 }
 
-/// Opens the window and runs until it closes, `--frames` are done or an error occurs.
-pub fn run(args: ViewArgs, scene: ResolvedScene) -> anyhow::Result<()> {
+/// Opens the window and runs until it closes, `frames` are done or an error occurs.
+pub fn run(args: ViewerOptions, scene: ViewerScene) -> anyhow::Result<()> {
     let event_loop = EventLoop::new().map_err(|e| no_display(&format!("no window system could be reached ({e})")))?;
     let mut app = App { args, scene: Some(scene), viewer: None, result: Ok(()) };
     event_loop.run_app(&mut app).context("the window event loop failed")?;
@@ -44,7 +44,9 @@ impl App {
 impl ApplicationHandler for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         let Some(scene) = self.scene.take() else { return };
-        match Viewer::new(event_loop, &self.args, scene) {
+        let viewer =
+            Viewer::open(event_loop, &self.args).and_then(|opened| pollster::block_on(Viewer::new(opened, self.args.clone(), scene)));
+        match viewer {
             Ok(viewer) => self.viewer = Some(viewer),
             Err(e) => self.stop(event_loop, Some(e)),
         }

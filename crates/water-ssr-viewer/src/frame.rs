@@ -2,16 +2,17 @@
 //! scene renderers, the viewport, egui on top, present; screenshots draw the same passes
 //! into a texture that is read back.
 
-use std::time::Instant;
-
 use serde::Serialize;
 use water_ssr::FrameInput;
+use web_time::Instant;
 
-use super::overlay;
-use super::panel::{self, PanelInfo};
-use super::screenshot::save_numbered;
-use super::viewer::{Flow, Viewer};
-use crate::output::{write_file, write_png};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::files::{write_file, write_png};
+use crate::overlay;
+use crate::panel::{self, PanelInfo};
+#[cfg(not(target_arch = "wasm32"))]
+use crate::screenshot::save_numbered;
+use crate::viewer::{Flow, Viewer};
 
 /// Sizes the resize-storm test hook cycles through: zero areas as a minimised window
 /// reports, one-pixel windows, and odd sizes.
@@ -31,6 +32,13 @@ pub struct Live {
 }
 
 impl Live {
+    /// What wgpu-core counts; `None` on the web, where the browser's WebGPU holds the objects.
+    #[cfg(target_arch = "wasm32")]
+    fn of(_instance: &wgpu::Instance) -> Option<Self> {
+        None
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
     fn of(instance: &wgpu::Instance) -> Option<Self> {
         let hub = instance.generate_report()?.hub;
         Some(Self {
@@ -113,7 +121,7 @@ pub struct Report {
 
 impl Viewer {
     /// Draws (or skips) one frame.
-    pub(super) fn redraw(&mut self) -> anyhow::Result<Flow> {
+    pub(crate) fn redraw(&mut self) -> anyhow::Result<Flow> {
         self.check_device()?;
         let now = Instant::now();
         let interval = self.last_frame.map_or(0.0, |t| now.duration_since(t).as_secs_f32());
@@ -148,7 +156,14 @@ impl Viewer {
         let viewport = input.viewports.entry(egui::ViewportId::ROOT).or_default();
         egui_winit::update_viewport_info(viewport, &self.egui_ctx, &self.window, false);
         let adapter = self.ctx.adapter_name();
-        let info = PanelInfo { stats: &self.stats, camera_mode: self.camera_mode(), adapter: &adapter, render_size: self.scene.size() };
+        let info = PanelInfo {
+            stats: &self.stats,
+            camera_mode: self.camera_mode(),
+            adapter: &adapter,
+            notes: &self.notes,
+            timestamps: self.ctx.has_timestamps(),
+            render_size: self.scene.size(),
+        };
         let status = self.status.as_ref().filter(|s| s.1.elapsed().as_secs() < 4).map(|s| s.0.clone());
         let (panel_state, egui_ctx) = (&mut self.panel, &self.egui_ctx);
         let mut central = egui::Rect::NOTHING;
@@ -281,14 +296,26 @@ impl Viewer {
         self.egui_renderer.render(&mut pass, jobs, screen);
     }
 
-    fn wants_screenshot(&self) -> bool {
+    fn wants_screenshot(&mut self) -> bool {
         let last_scripted = match (self.script.frames, &self.script.screenshot) {
             (Some(n), Some(_)) => self.report.frames + 1 >= n && !self.storm_pending(),
             _ => false,
         };
+        if cfg!(target_arch = "wasm32") && self.screenshot_requested {
+            // Reading the frame back would block, which a web page cannot; the browser saves
+            // the canvas itself.
+            self.screenshot_requested = false;
+            self.status = Some(("screenshots: right-click the canvas and save the image (the browser's)".into(), Instant::now()));
+        }
         self.screenshot_requested || last_scripted
     }
 
+    #[cfg(target_arch = "wasm32")]
+    fn save_screenshot(&mut self, _shot: &wgpu::Texture) -> anyhow::Result<()> {
+        anyhow::bail!("screenshots are not read back on the web")
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
     fn save_screenshot(&mut self, shot: &wgpu::Texture) -> anyhow::Result<()> {
         let image = water_ssr::readback::read_rgba8(&self.ctx.device, &self.ctx.queue, shot)?;
         if self.screenshot_requested {
@@ -331,7 +358,7 @@ impl Viewer {
 
     /// Whether the resize storm still runs: until its steps are done, the starting size is
     /// asked for again, and a frame has been presented after that.
-    pub(super) fn storm_pending(&self) -> bool {
+    pub(crate) fn storm_pending(&self) -> bool {
         let r = &self.report;
         self.script.resize_storm.is_some_and(|n| r.storm_steps < n || !r.storm_restored || r.frames_after_storm == 0)
     }
@@ -383,6 +410,7 @@ impl Viewer {
         r.adapter = self.ctx.adapter_name();
         let camera = self.camera.camera();
         (r.camera_eye, r.camera_target) = (camera.eye.to_array(), camera.target.to_array());
+        #[cfg(not(target_arch = "wasm32"))]
         if let Some(path) = &self.script.stats {
             write_file(path, serde_json::to_string_pretty(&self.report)?.as_bytes(), self.script.force)?;
         }

@@ -1,30 +1,30 @@
 //! The viewer's state and its input handling: window, GPU, egui, scene, camera and panel.
-//! Drawing a frame is in [`super::frame`]; the overlays in [`super::overlay`].
+//! Drawing a frame is in [`crate::frame`]; the overlays in [`crate::overlay`].
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
 
 use anyhow::Context;
 use glam::Vec3;
+// The platform's clock: `std::time::Instant` natively; on the web, where std's panics, the
+// browser's `performance.now()`.
 use water_ssr::passes::debug_view::DebugView;
 use water_ssr::GpuContext;
+use web_time::Instant;
 use winit::dpi::{LogicalSize, PhysicalSize};
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::ActiveEventLoop;
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::Window;
 
-use super::camera::{CameraController, CameraMode};
-use super::frame::Report;
-use super::keys::{self, Action};
-use super::panel::PanelState;
-use super::scene::SceneView;
-use super::stats::FrameStats;
-use super::surface::WindowSurface;
-use super::{no_display, ViewArgs};
-use crate::scene_args::ResolvedScene;
+use crate::camera::{CameraController, CameraMode};
+use crate::frame::Report;
+use crate::keys::{self, Action};
+use crate::panel::PanelState;
+use crate::scene::SceneView;
+use crate::stats::FrameStats;
+use crate::surface::WindowSurface;
+use crate::{no_display, ViewerOptions, ViewerScene};
 
 /// What the event loop should do after an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,27 +46,30 @@ enum Drag {
 
 /// Keyboard and mouse state between events.
 #[derive(Debug, Default)]
-pub(super) struct Input {
+pub(crate) struct Input {
     held: Vec<KeyCode>,
-    pub(super) shift: bool,
+    pub(crate) shift: bool,
     drag: Option<Drag>,
     cursor: Option<(f64, f64)>,
 }
 
 impl Input {
     /// The fly direction of the held keys (x right, y up, z forward).
-    pub(super) fn fly_direction(&self) -> Vec3 {
+    pub(crate) fn fly_direction(&self) -> Vec3 {
         self.held.iter().filter_map(|k| keys::fly_direction(*k)).sum()
     }
 }
 
 /// Non-interactive runs: `--frames`, `--screenshot` and the test hooks.
 #[derive(Debug, Clone, Default)]
-pub(super) struct Script {
+pub(crate) struct Script {
     pub frames: Option<u32>,
     pub screenshot: Option<PathBuf>,
+    // Read where files are written: natively.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     pub force: bool,
     pub resize_storm: Option<u32>,
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     pub stats: Option<PathBuf>,
     pub lose_device_after: Option<u32>,
 }
@@ -74,46 +77,58 @@ pub(super) struct Script {
 /// The running viewer.
 pub struct Viewer {
     // Dropped in this order: the surface before the window it presents to.
-    pub(super) surface: WindowSurface,
-    pub(super) egui_renderer: egui_wgpu::Renderer,
-    pub(super) scene: SceneView,
-    pub(super) ctx: GpuContext,
-    pub(super) window: Arc<Window>,
-    pub(super) egui_ctx: egui::Context,
-    pub(super) egui_state: egui_winit::State,
-    pub(super) panel: PanelState,
-    pub(super) camera: CameraController,
-    pub(super) input: Input,
-    pub(super) stats: FrameStats,
-    pub(super) lost: Arc<Mutex<Option<String>>>,
-    pub(super) last_frame: Option<Instant>,
+    pub(crate) surface: WindowSurface,
+    pub(crate) egui_renderer: egui_wgpu::Renderer,
+    pub(crate) scene: SceneView,
+    pub(crate) ctx: GpuContext,
+    pub(crate) window: Arc<Window>,
+    pub(crate) egui_ctx: egui::Context,
+    pub(crate) egui_state: egui_winit::State,
+    pub(crate) panel: PanelState,
+    pub(crate) camera: CameraController,
+    pub(crate) input: Input,
+    pub(crate) stats: FrameStats,
+    pub(crate) lost: Arc<Mutex<Option<String>>>,
+    pub(crate) last_frame: Option<Instant>,
     /// The area egui leaves for the 3D view, in points.
-    pub(super) central: egui::Rect,
+    pub(crate) central: egui::Rect,
     /// The 3D viewport in window pixels: x, y, width, height.
-    pub(super) viewport: [u32; 4],
+    pub(crate) viewport: [u32; 4],
     /// The window size before the resize-storm test hook.
-    pub(super) storm_start: Option<PhysicalSize<u32>>,
+    pub(crate) storm_start: Option<PhysicalSize<u32>>,
     /// A message shown over the scene for a few seconds.
-    pub(super) status: Option<(String, Instant)>,
-    pub(super) screenshot_requested: bool,
-    pub(super) occluded: bool,
-    pub(super) script: Script,
-    pub(super) report: Report,
+    pub(crate) status: Option<(String, Instant)>,
+    pub(crate) screenshot_requested: bool,
+    pub(crate) occluded: bool,
+    pub(crate) script: Script,
+    pub(crate) report: Report,
+    /// What the adapter lacks, for the panel.
+    pub(crate) notes: Vec<String>,
 }
 
 impl Viewer {
-    /// Opens the window and sets up the GPU, egui and the scene.
-    pub fn new(event_loop: &ActiveEventLoop, args: &ViewArgs, resolved: ResolvedScene) -> anyhow::Result<Self> {
+    /// Opens the window (on the web: takes the page's canvas) and the GPU surface for it; the
+    /// rest of the set-up waits for the GPU, in [`Self::new`].
+    pub fn open(event_loop: &ActiveEventLoop, options: &ViewerOptions) -> anyhow::Result<Opened> {
         let attributes = Window::default_attributes()
             .with_title("water-ssr")
-            .with_inner_size(LogicalSize::new(f64::from(args.width), f64::from(args.height)));
+            .with_inner_size(LogicalSize::new(f64::from(options.width), f64::from(options.height)));
+        #[cfg(target_arch = "wasm32")]
+        let attributes = crate::web::canvas_attributes(attributes, options)?;
         let window =
             Arc::new(event_loop.create_window(attributes).map_err(|e| no_display(&format!("the window could not be created ({e})")))?);
         let display = Box::new(event_loop.owned_display_handle());
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(display));
         let surface = instance.create_surface(window.clone()).context("cannot create a GPU surface for the window")?;
-        let ctx = GpuContext::with_instance(instance, Some(&surface)).context("cannot start the GPU")?;
-        eprintln!("adapter: {}", ctx.adapter_name());
+        Ok(Opened { window, instance, surface })
+    }
+
+    /// Sets up the GPU, egui and the scene for an [`Opened`] window. Asynchronous because the
+    /// browser hands out the GPU asynchronously; natively it is run with `pollster`.
+    pub async fn new(opened: Opened, args: ViewerOptions, resolved: ViewerScene) -> anyhow::Result<Self> {
+        let Opened { window, instance, surface } = opened;
+        let ctx = GpuContext::with_instance_async(instance, Some(&surface)).await.context("cannot start the GPU")?;
+        log_adapter(&ctx);
         let lost = watch_device_loss(&ctx.device);
         let surface = WindowSurface::new(&ctx, window.clone(), surface, !args.no_vsync)?;
 
@@ -129,7 +144,7 @@ impl Viewer {
         );
         let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, surface.format(), egui_wgpu::RendererOptions::default());
 
-        let ResolvedScene { scene, camera, ssr } = resolved;
+        let ViewerScene { scene, camera, ssr } = resolved;
         let mut panel = PanelState::new(&scene, ssr.clone(), camera.fov_y_deg);
         panel.time = args.time;
         panel.paused = args.paused;
@@ -145,12 +160,13 @@ impl Viewer {
         let scene = SceneView::new(&ctx, surface.scene_format(), scene, ssr, (size.width.max(1), size.height.max(1)))?;
         let script = Script {
             frames: args.frames,
-            screenshot: args.screenshot.clone(),
+            screenshot: args.screenshot,
             force: args.force,
             resize_storm: args.resize_storm,
-            stats: args.stats.clone(),
+            stats: args.stats,
             lose_device_after: args.lose_device_after,
         };
+        let notes = crate::panel::capability_notes(ctx.device.features());
         Ok(Self {
             surface,
             egui_renderer,
@@ -173,6 +189,7 @@ impl Viewer {
             occluded: false,
             script,
             report: Report::default(),
+            notes,
         })
     }
 
@@ -227,7 +244,7 @@ impl Viewer {
     }
 
     /// Follows a new window size; zero (minimised) stops drawing until it has an area again.
-    pub(super) fn resize(&mut self, size: PhysicalSize<u32>) {
+    pub(crate) fn resize(&mut self, size: PhysicalSize<u32>) {
         self.report.resize_events += 1;
         if size.width == 0 || size.height == 0 {
             self.report.zero_size_events += 1;
@@ -258,7 +275,7 @@ impl Viewer {
         }
     }
 
-    pub(super) fn apply(&mut self, action: Action) -> Flow {
+    pub(crate) fn apply(&mut self, action: Action) -> Flow {
         let p = &mut self.panel;
         match action {
             Action::Help => p.help = !p.help,
@@ -271,16 +288,7 @@ impl Viewer {
                 p.fov = self.camera.fov_y_deg();
             }
             Action::PrintCamera => {
-                // Standard output, one line per press: the options reproduce this view in
-                // `water-ssr render` (or a later `view`), and scripts can read them. Not
-                // println!, which panics where standard output is closed; the line is shown
-                // over the scene either way.
-                let line = crate::args::camera_options(&self.camera.camera());
-                let mut out = std::io::stdout().lock();
-                let message = match writeln!(out, "{line}").and_then(|()| out.flush()) {
-                    Ok(()) => format!("camera printed: {line}"),
-                    Err(e) => format!("camera: {line} (standard output: {e})"),
-                };
+                let message = print_camera(&crate::camera_options(&self.camera.camera()));
                 self.status = Some((message, Instant::now()));
             }
             Action::ToggleVsync => p.vsync = !p.vsync,
@@ -310,7 +318,7 @@ impl Viewer {
     fn on_divider(&self) -> bool {
         let Some((x, y)) = self.input.cursor else { return false };
         let ppp = self.egui_ctx.pixels_per_point();
-        super::overlay::on_divider(&self.egui_ctx, egui::pos2(x as f32 / ppp, y as f32 / ppp), self.panel.split)
+        crate::overlay::on_divider(&self.egui_ctx, egui::pos2(x as f32 / ppp, y as f32 / ppp), self.panel.split)
     }
 
     fn on_cursor(&mut self, at: (f64, f64)) {
@@ -326,7 +334,7 @@ impl Viewer {
     }
 
     /// Fails with a clear message once the GPU device is gone.
-    pub(super) fn check_device(&self) -> anyhow::Result<()> {
+    pub(crate) fn check_device(&self) -> anyhow::Result<()> {
         let lost = self.lost.lock().map(|l| l.clone()).unwrap_or_else(|_| Some("reason unknown".into()));
         match lost {
             None => Ok(()),
@@ -337,8 +345,45 @@ impl Viewer {
     }
 
     /// The camera mode, for the panel.
-    pub(super) fn camera_mode(&self) -> CameraMode {
+    pub(crate) fn camera_mode(&self) -> CameraMode {
         self.camera.mode
+    }
+}
+
+/// A window and its GPU surface, before the GPU is set up.
+pub struct Opened {
+    pub(crate) window: Arc<Window>,
+    instance: wgpu::Instance,
+    surface: wgpu::Surface<'static>,
+}
+
+/// Reports the adapter: on standard error natively (as `water-ssr view` always did), in the
+/// browser's console on the web.
+fn log_adapter(ctx: &GpuContext) {
+    #[cfg(not(target_arch = "wasm32"))]
+    eprintln!("adapter: {}", ctx.adapter_name());
+    #[cfg(target_arch = "wasm32")]
+    log::info!("adapter: {}", ctx.adapter_name());
+}
+
+/// Prints the camera's options and returns what to show over the scene. Natively on standard
+/// output, one line per press: the options reproduce this view in `water-ssr render` (or a
+/// later `view`), and scripts can read them. Not println!, which panics where standard output
+/// is closed; the line is shown over the scene either way. On the web, in the console.
+fn print_camera(line: &str) -> String {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        match writeln!(out, "{line}").and_then(|()| out.flush()) {
+            Ok(()) => format!("camera printed: {line}"),
+            Err(e) => format!("camera: {line} (standard output: {e})"),
+        }
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        log::info!("camera: {line}");
+        format!("camera printed to the console: {line}")
     }
 }
 

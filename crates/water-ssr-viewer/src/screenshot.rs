@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use water_ssr::readback::Image;
 
-use crate::output::write_png;
+use crate::files::write_png;
 
 /// File name of screenshot number `n`.
 fn numbered(dir: &Path, n: u32) -> PathBuf {

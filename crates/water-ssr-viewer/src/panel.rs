@@ -2,7 +2,7 @@
 //! animation clock, the debug view, the A/B split and the frame-time graph.
 //!
 //! The widgets edit a [`PanelState`]; [`PanelState::wants`] turns it into what the scene
-//! renderers should draw, and [`super::scene::SceneView::sync`] applies that. The settings
+//! renderers should draw, and [`crate::scene::SceneView::sync`] applies that. The settings
 //! structs are destructured without `..` below, so adding a field to one of them does not
 //! compile until the panel has a widget for it.
 
@@ -13,10 +13,10 @@ use water_ssr::{
     WaterSettings, Wave, MAX_WAVES,
 };
 
-use super::camera::CameraMode;
-use super::scene::SceneWants;
-use super::stats::{pass_color, FrameStats};
-use super::SplitPreset;
+use crate::camera::CameraMode;
+use crate::scene::SceneWants;
+use crate::stats::{pass_color, FrameStats};
+use crate::SplitPreset;
 
 /// Width of the panel in points when it opens.
 pub const PANEL_WIDTH: f32 = 290.0;
@@ -158,8 +158,22 @@ pub struct PanelInfo<'a> {
     pub camera_mode: CameraMode,
     /// GPU adapter name.
     pub adapter: &'a str,
+    /// What this adapter lacks that changes what is drawn, one line each.
+    pub notes: &'a [String],
+    /// Whether the device times passes (timestamp queries).
+    pub timestamps: bool,
     /// 3D render size in pixels.
     pub render_size: (u32, u32),
+}
+
+/// One line for each feature the device lacks that the image depends on. Timestamp queries
+/// only change the panel, whose performance section says so itself.
+pub fn capability_notes(features: wgpu::Features) -> Vec<String> {
+    let mut notes = Vec::new();
+    if !features.contains(wgpu::Features::PRIMITIVE_INDEX) {
+        notes.push("exact hit test off: this adapter has no primitive index; hits use the thickness test".into());
+    }
+    notes
 }
 
 /// Adds the panel on the right of `ui` when it is visible.
@@ -192,6 +206,9 @@ fn section(ui: &mut Ui, title: &str, open: bool, add: impl FnOnce(&mut Ui)) {
 fn header(ui: &mut Ui, state: &mut PanelState, info: &PanelInfo<'_>) {
     ui.heading("water-ssr");
     ui.small(info.adapter);
+    for note in info.notes {
+        ui.small(note);
+    }
     ui.horizontal(|ui| {
         state.help ^= ui.button("Help (F1)").clicked();
         state.requests.screenshot |= ui.button("Screenshot (F12)").clicked();
@@ -208,8 +225,11 @@ fn performance(ui: &mut Ui, _state: &mut PanelState, info: &PanelInfo<'_>) {
     let frame = stats.mean_interval(30).map_or("-".into(), |ms| format!("{ms:.1} ms"));
     ui.label(format!("{fps} FPS, frame {frame}, render {}x{}", info.render_size.0, info.render_size.1));
     let (passes, b) = stats.mean_gpu(30);
-    if passes.is_empty() {
+    if !info.timestamps {
         ui.label("GPU times: this adapter has no timestamp queries");
+    } else if passes.is_empty() {
+        // They come back a frame or more late (on the web, when the browser maps them).
+        ui.label("GPU times: none read back yet");
     } else {
         ui.horizontal_wrapped(|ui| {
             for (k, (name, ms)) in passes.iter().enumerate() {
@@ -476,7 +496,7 @@ pub(crate) mod tests {
     use egui::{Event, PointerButton, Pos2, Rect, Shape};
 
     fn info(stats: &FrameStats) -> PanelInfo<'_> {
-        PanelInfo { stats, camera_mode: CameraMode::Orbit, adapter: "test", render_size: (32, 24) }
+        PanelInfo { stats, camera_mode: CameraMode::Orbit, adapter: "test", notes: &[], timestamps: false, render_size: (32, 24) }
     }
 
     fn find_text(shapes: &[egui::epaint::ClippedShape], text: &str) -> Option<Rect> {

@@ -111,6 +111,12 @@ impl SceneView {
         self.b.as_ref().map(|b| &b.renderer)
     }
 
+    /// The scene drawn, with the panel's edits.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub fn scene(&self) -> &Scene {
+        self.a.renderer.scene()
+    }
+
     /// Render size in pixels.
     pub fn size(&self) -> (u32, u32) {
         self.size
@@ -249,7 +255,7 @@ mod tests {
     #[test]
     fn panel_edits_reach_the_uniforms() {
         let ctx = context();
-        let mut panel = super::super::panel::tests::edited_through_the_ui();
+        let mut panel = crate::panel::tests::edited_through_the_ui();
         let mut view = SceneView::new(&ctx, OFFSCREEN_FORMAT, Scene::default(), SsrSettings::default(), (32, 24)).unwrap();
         panel.split = true;
         view.sync(&ctx, &panel.wants()).unwrap();

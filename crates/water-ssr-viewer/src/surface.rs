@@ -45,7 +45,7 @@ impl WindowSurface {
             height: size.height,
             present_mode: present_mode(vsync),
             desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            alpha_mode: alpha_mode(&caps.alpha_modes),
             view_formats: if scene_format == format { Vec::new() } else { vec![scene_format] },
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
@@ -143,6 +143,17 @@ impl WindowSurface {
         let size = self.window.inner_size();
         (self.config.width, self.config.height) = (size.width, size.height);
         self.configure(device);
+    }
+}
+
+/// Opaque where offered: the scene's alpha is not meant for compositing (a page would show
+/// through a canvas in a premultiplied mode); else the surface's first mode, as before.
+fn alpha_mode(modes: &[wgpu::CompositeAlphaMode]) -> wgpu::CompositeAlphaMode {
+    let opaque = wgpu::CompositeAlphaMode::Opaque;
+    if modes.contains(&opaque) {
+        opaque
+    } else {
+        modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto)
     }
 }
 
