@@ -142,13 +142,13 @@ fn bad_sizes_methods_trace_resolutions_and_plot_paths_are_usage_errors() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("--trace-res") && stderr.contains("`quarter`") && stderr.contains("half"), "{stderr}");
-    let png = std::env::temp_dir().join("water-ssr-bench-plot-refused.png");
-    let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--plot"]).arg(&png).output().unwrap();
+    let gif = std::env::temp_dir().join("water-ssr-bench-plot-refused.gif");
+    let out = Command::new(env!("CARGO_BIN_EXE_water-ssr")).args(["bench", "--plot"]).arg(&gif).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("--plot") && stderr.contains(".svg") && !stderr.contains("adapter:"),
+        stderr.contains("--plot") && stderr.contains(".png") && stderr.contains(".svg") && !stderr.contains("adapter:"),
         "refused before the GPU starts: {stderr}"
     );
-    assert!(!png.exists(), "nothing written");
+    assert!(!gif.exists(), "nothing written");
 }

@@ -55,8 +55,9 @@ pub struct BenchArgs {
     /// Write every timed frame and pass here as a Chrome trace (chrome://tracing, Perfetto).
     #[arg(long, value_name = "FILE.json")]
     pub trace: Option<PathBuf>,
-    /// Draw median frame time against resolution, one line per method, as SVG.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Draw median frame time against resolution, one line per method, as PNG or SVG (by the
+    /// file's extension).
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
     pub plot: Option<PathBuf>,
     /// Overwrite --json, --trace and --plot files that exist.
     #[arg(long)]
