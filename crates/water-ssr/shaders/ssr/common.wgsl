@@ -52,6 +52,10 @@ struct Hit {
     distance: f32,
     // The exact test's distance to the triangle met (ssr/exact.wgsl); 0 when it did not run.
     exact_distance: f32,
+    // The candidate is a pass behind a surface thicker than `thickness`, just after the ray
+    // was in front of the surface before it: it may have crossed one too steep to own a
+    // pixel there (a hull's side seen from above), which only the exact test can prove.
+    passed_behind: bool,
     // Depth or pyramid texels read.
     fetches: u32,
 };

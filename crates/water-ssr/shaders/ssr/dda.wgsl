@@ -34,9 +34,16 @@ fn dda_pixel(ray: DdaRay, t: f32) -> vec2<f32> {
     return select(p, p.yx, ray.permuted);
 }
 
+// What one sample found: the ray in front of the stored surface (or over the background), a
+// candidate hit, or the ray behind the surface by more than the thickness.
+const DDA_FRONT: u32 = 0u;
+const DDA_HIT: u32 = 1u;
+const DDA_BEHIND: u32 = 2u;
+
 // Whether the ray over [t - half, t + half] meets the surface stored at the pixel at t; the
 // gap is how far its nearest point lies behind that surface (0 when the interval spans it).
-fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
+// Fills `hit` with the sample's UV whatever it finds.
+fn dda_sample(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> u32 {
     let pixel = dda_pixel(ray, t);
     let uv = pixel / screen_size();
     let a = -dda_view_point(ray, max(t - half, 0.0)).z;
@@ -44,16 +51,23 @@ fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
     let ray_near = min(a, b);
     let ray_far = max(a, b);
     (*hit).fetches += 1u;
+    (*hit).uv = uv;
     let d = textureLoad(scene_depth, texel_at(uv), 0);
     let surface = eye_depth(uv, d);
-    if ray_far >= surface && ray_near <= surface + ssr.thickness {
-        (*hit).uv = uv;
-        (*hit).gap = max(ray_near - surface, 0.0);
-        (*hit).distance = dda_crossing(ray, surface, max(t - half, 0.0), t + half);
-        (*hit).found = true;
-        return true;
+    if ray_far < surface {
+        return DDA_FRONT;
     }
-    return false;
+    if ray_near > surface + ssr.thickness {
+        return DDA_BEHIND;
+    }
+    (*hit).gap = max(ray_near - surface, 0.0);
+    (*hit).distance = dda_crossing(ray, surface, max(t - half, 0.0), t + half);
+    (*hit).found = true;
+    return DDA_HIT;
+}
+
+fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
+    return dda_sample(ray, t, half, hit) == DDA_HIT;
 }
 
 // Where in [lo, hi] the ray's depth equals `surface` (eye depth): -Q.z / k is a ratio of
@@ -134,6 +148,9 @@ fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     // As in ssr/hiz.wgsl: the march stops at each candidate, which the exact test judges once,
     // out of the loop; a refused one resumes the march, up to MAX_REFUSALS times.
     var refusals = 0u;
+    // Whether the last sample had the ray in front of the surface: a pass behind right after
+    // it is a candidate too (`Hit::passed_behind`), for the exact test to prove.
+    var was_front = false;
     loop {
         var candidate: Hit;
         var found = false;
@@ -141,16 +158,21 @@ fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
             iterations += 1u;
             candidate = Hit();
             candidate.fetches = hit.fetches;
-            if dda_test(ray, t, 0.5 * stride, &candidate) {
+            let sample = dda_sample(ray, t, 0.5 * stride, &candidate);
+            if sample == DDA_HIT || (sample == DDA_BEHIND && was_front && has_flag(SSR_EXACT)) {
+                candidate.passed_behind = sample == DDA_BEHIND;
+                candidate.found = true;
                 found = true;
                 break;
             }
+            was_front = sample == DDA_FRONT;
             hit.fetches = candidate.fetches;
             t += stride;
         }
         if !found {
             break;
         }
+        was_front = false;
         dda_refine(ray, t, stride, start, &candidate);
         let confirmed = confirm_hit(ray.origin, ray.dir, texel_at(candidate.uv), &candidate);
         hit.fetches = candidate.fetches;

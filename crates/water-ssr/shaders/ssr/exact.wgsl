@@ -199,17 +199,18 @@ fn exact_hit_uv(origin: vec3<f32>, dir: vec3<f32>, e: ExactHit) -> vec2<f32> {
     return select(projected, vec2<f32>(e.texel) + 0.5, mixed) / size;
 }
 
-// Applies the exact test to a candidate the thickness test accepted at `texel`: returns
-// false when it proves the ray passes beside the surface there; otherwise true, with `hit`
-// moved to the triangle met. Without triangle ids there, or with the test off, it accepts.
+// Applies the exact test to a candidate at `texel`: returns false when it proves the ray
+// passes beside the surface there; otherwise true, with `hit` moved to the triangle met.
+// Without triangle ids there, or with the test off, a candidate the thickness test accepted
+// stands; one that passed behind (`Hit::passed_behind`) stands only where the test proves it.
 fn confirm_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>, hit: ptr<function, Hit>) -> bool {
     if !has_flag(SSR_EXACT) {
-        return true;
+        return !(*hit).passed_behind;
     }
     let e = exact_hit(origin, dir, texel);
     (*hit).fetches += e.fetches;
     if !e.known {
-        return true;
+        return !(*hit).passed_behind;
     }
     if !e.found {
         return false;
