@@ -201,6 +201,7 @@ struct SsrFile {
     exact: Option<bool>,
     fallback: Option<FallbackFile>,
     planar: Option<PlanarFile>,
+    reshade: Option<bool>,
 }
 
 /// `[ssr.planar]`: the planar fallback's probe.
@@ -610,6 +611,7 @@ impl Table<SsrSettings> for SsrFile {
             },
             fallback: self.fallback.map_or(d.fallback, Fallback::from),
             planar: merged(self.planar, &d.planar),
+            reshade: self.reshade.unwrap_or(d.reshade),
         }
     }
     fn stating(r: &SsrSettings) -> Self {
@@ -632,6 +634,7 @@ impl Table<SsrSettings> for SsrFile {
             exact: Some(r.validation.exact),
             fallback: Some(r.fallback.into()),
             planar: Some(PlanarFile::stating(&r.planar)),
+            reshade: Some(r.reshade),
         }
     }
 }
@@ -752,6 +755,7 @@ const COMMENTS: &[(&str, &str)] = &[
     ("ssr.planar.lookup", "planar fallback: \"ray\" (march the mirrored ray) or \"offset\" (the peers' normal offset)"),
     ("ssr.validation", "hit validation (off-screen, background, back-face, confidence, fades)"),
     ("ssr.exact", "dda/hiz: check hits against the triangles shown around them (after validation)"),
+    ("ssr.reshade", "show each hit's specular as seen from the water point, not from the camera"),
 ];
 
 const HEADER: &str = "\

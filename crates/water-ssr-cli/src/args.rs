@@ -121,6 +121,10 @@ pub struct SsrArgs {
     /// Threshold that ends the refinement, metres, at most --bias [default: 0.01].
     #[arg(long, allow_negative_numbers = true)]
     pub refine_bias: Option<f32>,
+    /// Show each hit in the colour the camera sees it (as the seed does) instead of seen from
+    /// the water point: its specular is then the camera's, not the reflected ray's.
+    #[arg(long)]
+    pub no_reshade: bool,
     /// Turn screen-space reflections off (sky reflection only).
     #[arg(long)]
     pub no_ssr: bool,
@@ -169,6 +173,7 @@ impl SsrArgs {
             refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
             refine_bias: self.refine_bias.unwrap_or(d.refine_bias),
             fallback: self.fallback.unwrap_or(d.fallback),
+            reshade: d.reshade && !self.no_reshade,
             planar: PlanarSettings {
                 scale: self.probe_scale.unwrap_or(d.planar.scale),
                 margin: self.probe_margin.unwrap_or(d.planar.margin),

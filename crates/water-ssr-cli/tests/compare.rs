@@ -42,20 +42,24 @@ fn number(row: &Value, key: &str) -> f64 {
 /// projected water mesh: `(case, method, IoU, false-hit rate, missed-hit rate, FLIP over hit
 /// pixels)`. From above every reflected ray comes toward the eye, and Hi-Z hands those to the
 /// DDA: the two rows of `top-down` agree. (`hiz+half` runs too; its cost is judged by the mirror test and in
-/// `docs/quality.md`.) On flat water the planar probe alone is the exact mirror; from above
-/// it is the peers' offset lookup, wrong wherever the waves tilt the rays.
+/// `docs/quality.md`.) On flat water the planar probe alone is the exact mirror, and
+/// `hiz+planar` shows it; from above it is the peers' offset lookup, wrong wherever the waves
+/// tilt the rays. Since the fallback answers only what the screen cannot (docs/method.md, "The
+/// planar fallback"), `top-down`'s `hiz+planar` row at this size fell from (0.932, 0.047,
+/// 0.046, 0.201): the hull's side is a pixel wide or less here, the camera holds it, and the
+/// trace's own misses of it are left unfilled; at 640x360 the issue's bound holds (below).
 const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
-    ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.185),
-    ("calm", "dda", 0.937, 0.014, 0.059, 0.148),
-    ("calm", "hiz", 0.953, 0.006, 0.046, 0.140),
+    ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.168),
+    ("calm", "dda", 0.937, 0.014, 0.059, 0.109),
+    ("calm", "hiz", 0.953, 0.006, 0.046, 0.100),
     ("top-down", "linear", 0.705, 0.455, 0.162, 0.506),
     ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
     ("top-down", "dda", 0.619, 0.025, 0.378, 0.372),
     ("top-down", "hiz", 0.619, 0.025, 0.378, 0.372),
-    ("calm", "hiz+planar", 0.999, 0.005, 0.000, 0.009),
+    ("calm", "hiz+planar", 1.000, 0.000, 0.000, 0.005),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.932, 0.047, 0.046, 0.201),
+    ("top-down", "hiz+planar", 0.879, 0.050, 0.100, 0.283),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -125,14 +129,21 @@ fn compare_on_calm_and_top_down() {
     let seed_false = number(row("top-down", "linear"), "false_hit_rate");
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
-    // those misses (the rims of the heat map). Measured: Hi-Z alone misses 37.8% with 2.5%
-    // false; with the fallback 4.6% and 4.7%. The fallback's own false-hit rate is held to
-    // that figure by the table above; the issue's target, no more false hits than Hi-Z alone,
-    // is not met since the exact hit test lowered Hi-Z's (before it, 8.9% alone and 8.8% with
-    // the fallback): the probe's outline is a pixel wide of the truth (docs/method.md).
-    let filled = row("top-down", "hiz+planar");
+    // those misses (the rims of the heat map). Judged at the issue's size, 640x360, where the
+    // hull's side owns pixels. Measured: Hi-Z alone misses 15.4% with 0.4% false; with the
+    // fallback 3.1% and 1.9%, 180 of 220 unavoidable misses filled, 13 pixels made wrong. The
+    // issue's target, no more false hits than Hi-Z alone, is not met: the probe's outline is a
+    // pixel wide of the truth where it fills (docs/method.md).
+    let large = dir.join("top-down-640.json");
+    let args = ["--suite", "top-down", "--method", "hiz+planar", "--width", "640", "--height", "360", "--json"];
+    let out = compare(&[&args[..], &[large.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let large: Vec<Value> = serde_json::from_slice(&std::fs::read(&large).unwrap()).unwrap();
+    let filled = &large[0];
     let missed = number(filled, "missed_hit_rate");
+    eprintln!("top-down 640x360 hiz+planar: missed {missed:.3}, false {:.3}, {}", number(filled, "false_hit_rate"), filled["fallback"]);
     assert!(missed <= 0.05, "top-down with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
+    assert!(number(filled, "false_hit_rate") <= 0.019 + MARGIN, "top-down with the planar fallback: false hits {filled}");
     let effect = &filled["fallback"];
     let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
     assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");
@@ -159,6 +170,17 @@ fn compare_on_calm_and_top_down() {
         eprintln!("{case}: false-hit rate {with:.3} with the exact test, {without:.3} without");
         assert!(with + least_gain <= without, "{case}: the exact test must remove false hits: {with:.3} with, {without:.3} without");
     }
+
+    // Hits seen from the water point, not from the camera (docs/method.md): measured at this
+    // size on calm, FLIP over hit pixels 0.100 with, 0.140 without.
+    let camera_colour = dir.join("no-reshade.json");
+    let args = ["--suite", "calm", "--method", "hiz", "--width", "256", "--height", "144", "--no-reshade", "--json"];
+    let out = compare(&[&args[..], &[camera_colour.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows_off: Vec<Value> = serde_json::from_slice(&std::fs::read(&camera_colour).unwrap()).unwrap();
+    let (with, without) = (number(row("calm", "hiz"), "flip_hits"), number(&rows_off[0], "flip_hits"));
+    eprintln!("calm: FLIP over hit pixels {with:.3} seen from the water, {without:.3} in the camera's colour");
+    assert!(with + 0.03 <= without, "seeing hits from the water must lower the error: {with:.3} with, {without:.3} without");
 }
 
 #[test]

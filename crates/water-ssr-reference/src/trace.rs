@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec2, Vec3};
 use rayon::prelude::*;
 use water_ssr::scene::shade_boat;
-use water_ssr::settings::BACKFACE_TOLERANCE;
+use water_ssr::settings::{BACKFACE_TOLERANCE, DEPTH_SLACK};
 use water_ssr::waves::{self, WaveTerm};
 use water_ssr::{sky, Camera, Scene, SettingsError};
 
@@ -212,7 +212,7 @@ impl<'a> Tracer<'a> {
         let depth = |p: Vec3| (p - self.camera.eye).dot(self.forward);
         let target = depth(point);
         // Nearer than the hit point by more than a depth buffer's precision at that distance.
-        let slack = 0.02 + 0.01 * target;
+        let slack = DEPTH_SLACK.0 + DEPTH_SLACK.1 * target;
         let seen = self.boat.as_ref().and_then(|b| b.cast(self.camera.eye, dir, f32::MAX));
         let Some(seen) = seen else { return HitVisibility::Unsampled };
         let gap = depth(seen.position) - target;

@@ -74,14 +74,8 @@ fn lit(in: VertexOutput) -> vec4<f32> {
     let v = normalize(boat.lighting_eye.xyz - in.world);
     let n = facing_normal(in);
     let l = light.sun_dir.xyz;
-    let h = normalize(l + v);
-    let n_dot_l = dot(n, l);
-    let diffuse = albedo * (light.ambient.rgb + light.sun_color.rgb * max(n_dot_l, 0.0));
-    var specular = vec3<f32>(0.0);
-    if n_dot_l > 0.0 {
-        specular = light.sun_color.rgb * boat.material.x * pow(max(dot(n, h), 0.0), boat.material.y);
-    }
-    return vec4<f32>(diffuse + specular, 1.0);
+    let diffuse = albedo * (light.ambient.rgb + light.sun_color.rgb * max(dot(n, l), 0.0));
+    return vec4<f32>(diffuse + blinn_phong_specular(n, v, l, light.sun_color.rgb, boat.material.x, boat.material.y), 1.0);
 }
 
 @fragment

@@ -25,6 +25,9 @@ struct Water {
     color_diffuse: vec4<f32>,
     // rgb: specular colour M_S; a: k_S.
     specular: vec4<f32>,
+    // x, y: the scene's Blinn-Phong k_S and m; z: 1 to see hits from the water point; w: 1
+    // when the trace runs.
+    hits: vec4<f32>,
 };
 
 // The share of a wave of wave number k kept in the displacement of a mesh whose cells are

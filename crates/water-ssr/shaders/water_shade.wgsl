@@ -4,10 +4,13 @@
 // (I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient, and the reflection: the scene colour
 // at the trace's hit UV weighted by its confidence, the sky cube along the reflected ray for
 // the rest: confidence x SSR + (1 - confidence) x sky. The reflection is weighted by Schlick's
-// Fresnel term or by the constant reflectivity. With the planar fallback on, what the trace
-// leaves uncovered (1 - its weight) shows the planar probe along the reflected ray, and the
-// sky only what both leave (docs/method.md, "The planar fallback"). Needs common.wgsl,
-// fullscreen.wgsl, gerstner.wgsl and planar.wgsl.
+// Fresnel term or by the constant reflectivity. The scene colour was lit for the camera; with
+// `water.hits.z` on, each hit's specular is swapped for the same term seen from the water
+// point, where the reflected ray comes from (docs/method.md, "Hits seen from the water").
+// With the planar fallback on, what the trace leaves uncovered (1 - its weight) shows the
+// planar probe along the reflected ray where the screen cannot answer (the probe's point is
+// off screen or hidden from the camera), and the sky only what both leave (docs/method.md,
+// "The planar fallback"). Needs common.wgsl, fullscreen.wgsl, gerstner.wgsl and planar.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> light: Light;
@@ -25,10 +28,12 @@
 // The planar probe: premultiplied colour (a: coverage) and depth; 1x1 stand-ins when off.
 @group(1) @binding(8) var probe_color: texture_2d<f32>;
 @group(1) @binding(9) var probe_depth: texture_depth_2d;
+// The scene's normals turned toward the camera; a 1x1 zero stand-in without them.
+@group(1) @binding(10) var scene_normal: texture_2d<f32>;
 
-// The trace's hit and the probe's are the same point when their distances along the ray
-// differ by less than x metres plus y times the distance.
-const PROBE_SAME_POINT: vec2<f32> = vec2<f32>(0.1, 0.05);
+// Water this close to the probe's plane (y = 0, planar.wgsl's mirror), in metres, with a
+// normal this close to straight up, is flat: the planar probe is its exact mirror image.
+const FLAT_WATER: f32 = 1e-4;
 
 struct Shaded {
     color: vec3<f32>,
@@ -41,6 +46,82 @@ struct Shaded {
 
 fn schlick(f0: f32, cos_theta: f32) -> f32 {
     return f0 + (1.0 - f0) * pow(1.0 - clamp(cos_theta, 0.0, 1.0), 5.0);
+}
+
+// The scene texel under `uv` (clamped into the scene).
+fn scene_texel(uv: vec2<f32>) -> vec2<i32> {
+    let size = vec2<f32>(textureDimensions(scene_depth));
+    return vec2<i32>(clamp(uv * size, vec2<f32>(0.0), size - 1.0));
+}
+
+// The premultiplied scene colour `color` found at `uv` by the reflected ray `r`, seen from
+// the water point: the camera's specular swapped for the same term seen back along `r`
+// (docs/method.md, "Hits seen from the water"). The normal is the texel's: within one
+// triangle it varies slowly, and hits next to silhouettes are snapped to texel centres.
+fn seen_from_water(color: vec4<f32>, uv: vec2<f32>, r: vec3<f32>) -> vec4<f32> {
+    if water.hits.z < 0.5 {
+        return color;
+    }
+    let texel = scene_texel(uv);
+    let size = vec2<f32>(textureDimensions(scene_depth));
+    let centre = ndc_from_uv((vec2<f32>(texel) + 0.5) / size);
+    let world = camera.inv_view_proj * vec4<f32>(centre, textureLoad(scene_depth, texel, 0), 1.0);
+    let to_camera = normalize(camera.eye.xyz - world.xyz / world.w);
+    // Turned toward the camera; the water point sees the same side unless the back-face test
+    // is off.
+    let n = textureLoad(scene_normal, texel, 0).xyz;
+    let toward_water = select(n, -n, dot(n, -r) < 0.0);
+    let l = light.sun_dir.xyz;
+    let sun = light.sun_color.rgb;
+    let from_water = blinn_phong_specular(toward_water, -r, l, sun, water.hits.x, water.hits.y);
+    let swap = from_water - blinn_phong_specular(n, to_camera, l, sun, water.hits.x, water.hits.y);
+    return vec4<f32>(max(color.rgb + color.a * swap, vec3<f32>(0.0)), color.a);
+}
+
+// Linear view distance of the scene's surface at `texel` (the far plane where it is empty).
+fn scene_distance(texel: vec2<i32>) -> f32 {
+    let size = vec2<f32>(textureDimensions(scene_depth));
+    let uv = (vec2<f32>(texel) + 0.5) / size;
+    return -view_z_from_depth(camera.inv_proj, uv, textureLoad(scene_depth, texel, 0));
+}
+
+// Whether the camera sees the point `x` from the side the reflected ray `r` meets it: then
+// the trace had it on screen, and the probe, a single-layer depth image seen from elsewhere,
+// has nothing to add there. Off screen, hidden behind nearer geometry, seen from its other
+// side or lying between the pixel centres of a silhouette (the depth buffer holds no sample
+// of it), the point is the probe's to answer.
+fn trace_could_see(x: vec3<f32>, r: vec3<f32>) -> bool {
+    let clip = camera.view_proj * vec4<f32>(x, 1.0);
+    let uv = uv_from_ndc(clip.xy / clip.w);
+    if clip.w <= camera.eye.w || !inside_unit_square(uv) {
+        return false;
+    }
+    let texel = scene_texel(uv);
+    let seen = scene_distance(texel);
+    // DEPTH_SLACK (generated from the Rust value): the reference's classification of misses
+    // uses the same.
+    let tolerance = DEPTH_SLACK.x + DEPTH_SLACK.y * clip.w;
+    if seen < clip.w - tolerance {
+        return false;
+    }
+    if seen <= clip.w + tolerance {
+        // Strictly: the normal target's interpolated normals lean at hard edges, and where the
+        // hull's sheet is seen from inside at the depth of the outside the ray meets (from
+        // above), a lenient test would keep the probe from what only it can answer.
+        return dot(textureLoad(scene_normal, texel, 0).xyz, r) < 0.0;
+    }
+    // The camera sees past the point. Next to an edge that the camera sees from the side the
+    // ray does not (the rim of the hull's sheet, from above), the point can lie on a face
+    // beyond it too steep to own a pixel: the probe's. Next to a silhouette seen from the
+    // ray's side, or nothing, the trace had what there is and found the ray passing it.
+    let last = vec2<i32>(textureDimensions(scene_depth)) - 1;
+    for (var k = 0; k < 9; k++) {
+        let at = clamp(texel + vec2<i32>(k % 3 - 1, k / 3 - 1), vec2<i32>(0), last);
+        if scene_distance(at) <= clip.w + tolerance && dot(textureLoad(scene_normal, at, 0).xyz, r) >= 0.0 {
+            return false;
+        }
+    }
+    return true;
 }
 
 fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
@@ -63,7 +144,7 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     if hit.z > 0.0 {
         // The scene colour is cleared to transparent black, so its alpha is the scene's
         // coverage at the (linearly filtered) hit: composite it over the sky.
-        out.reflection = textureSampleLevel(scene_color, linear_sampler, hit.xy, 0.0) * hit.z;
+        out.reflection = seen_from_water(textureSampleLevel(scene_color, linear_sampler, hit.xy, 0.0), hit.xy, r) * hit.z;
         out.aux.y = hit.w;
     }
     // The probe fills what the trace leaves: a miss, a doubtful hit, a hit's partial coverage
@@ -73,12 +154,16 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     // lookup out when the fallback is off: under the uniform test alone it still doubled the
     // pass on llvmpipe.
     if PROBE_COMPILED && probe_on() {
-        let p = probe_reflection(world, n, r, camera.eye.xyz);
-        // Where both find the same point, the probe's colour is the right one: it was shaded
-        // seen from the mirrored eye, where the reflected rays come from, while the scene
-        // colour the trace reads was shaded for the camera (the specular differs).
-        if out.reflection.a > 0.0 && p.color.a > 0.0 && abs(p.distance - hit.w) < PROBE_SAME_POINT.x + PROBE_SAME_POINT.y * hit.w {
-            out.reflection = p.color * hit.z;
+        var p = probe_reflection(world, n, r, camera.eye.xyz);
+        // On flat water the probe is the exact mirror image, each pixel's reflected ray
+        // sampled where it meets the boat and shaded as seen along it; the trace only
+        // resamples the screen. Elsewhere the probe is a single depth layer seen from the
+        // mirrored eye, and answers only what the screen cannot.
+        let flat = abs(world.y) < FLAT_WATER && n.y > 1.0 - FLAT_WATER;
+        if flat {
+            out.reflection = vec4<f32>(0.0);
+        } else if water.hits.w > 0.5 && p.color.a > 0.0 && trace_could_see(world + r * p.distance, r) {
+            p.color = vec4<f32>(0.0);
         }
         let share = (1.0 - out.reflection.a) * p.color.a;
         if share > out.reflection.a {

@@ -261,6 +261,7 @@ impl Renderer {
                 sky: &scene.sky,
                 ssr: &self.ssr,
                 probe: &probe,
+                scene_material: Some(&scene.material),
             },
         );
 

@@ -143,6 +143,13 @@ impl std::fmt::Display for TraceMethod {
 /// positive cosine is still a front face. Shared with WGSL (`trace.wgsl`) and the reference.
 pub const BACKFACE_TOLERANCE: f32 = 0.3;
 
+/// How far a depth buffer's surface may lie in front of a point, in metres, before the point
+/// counts as hidden behind it: `DEPTH_SLACK.0 + DEPTH_SLACK.1 * distance`, the precision of a
+/// 32-bit depth buffer at that distance with room for interpolation. Shared with WGSL (the
+/// planar fallback's test of what the screen holds, `water_shade.wgsl`) and the reference's
+/// classification of misses.
+pub const DEPTH_SLACK: (f32, f32) = (0.02, 0.01);
+
 /// Tests that refuse or weaken doubtful hits, for every method (`docs/method.md`, "Hit
 /// validation"). Each can be switched off to show the seed's behaviour; [`Self::off`] turns
 /// them all off. Their cost is a few arithmetic operations and at most one extra texture read
@@ -379,6 +386,12 @@ pub struct SsrSettings {
     pub fallback: Fallback,
     /// The planar probe of [`Fallback::Planar`] (ignored with [`Fallback::None`]).
     pub planar: PlanarSettings,
+    /// See each hit from the water point: the scene colour was lit for the camera, so the
+    /// shading swaps its specular for the same term seen back along the reflected ray
+    /// (`docs/method.md`, "Hits seen from the water"). Needs the scene's normals and its
+    /// material ([`crate::WaterFrame::scene_material`]); off, or without them, the hit shows
+    /// the camera's colour as in the seed. Cost: two texel reads and two `pow` per hit pixel.
+    pub reshade: bool,
 }
 
 impl Default for SsrSettings {
@@ -401,14 +414,16 @@ impl Default for SsrSettings {
             validation: HitValidation::default(),
             fallback: Fallback::default(),
             planar: PlanarSettings::default(),
+            reshade: true,
         }
     }
 }
 
 impl SsrSettings {
-    /// The seed's method exactly: the linear march with every hit-validation step off.
+    /// The seed's method exactly: the linear march with every hit-validation step off, and
+    /// the hits shown in the colour the camera sees.
     pub fn seed() -> Self {
-        Self { method: TraceMethod::Linear, validation: HitValidation::off(), ..Self::default() }
+        Self { method: TraceMethod::Linear, validation: HitValidation::off(), reshade: false, ..Self::default() }
     }
 
     /// Checks every field against its documented range.

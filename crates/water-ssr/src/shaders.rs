@@ -63,6 +63,8 @@ pub fn constants() -> String {
     out += &format!("const NO_NEIGHBOUR: u32 = {}u;\n", crate::scene::mesh::NO_NEIGHBOUR);
     out += &format!("const MANY_NEIGHBOURS: u32 = {}u;\n", crate::scene::mesh::MANY_NEIGHBOURS);
     out += &format!("const BACKFACE_TOLERANCE: f32 = {:?};\n", crate::settings::BACKFACE_TOLERANCE);
+    let (slack, per_metre) = crate::settings::DEPTH_SLACK;
+    out += &format!("const DEPTH_SLACK: vec2<f32> = vec2<f32>({slack:?}, {per_metre:?});\n");
     for (name, bit) in ssr_flags::ALL {
         out += &format!("const {name}: u32 = {bit}u;\n");
     }

@@ -108,6 +108,10 @@ pub struct WaterUniform {
     pub color_diffuse: [f32; 4],
     /// Specular colour M_S (rgb) and coefficient k_S (a).
     pub specular: [f32; 4],
+    /// How the shading reads the hits: x, y: the scene's Blinn-Phong k_S and m; z: 1 to see
+    /// each hit from the water point (`SsrSettings::reshade`); w: 1 when the trace runs (the
+    /// planar probe then answers only what the screen cannot). Set by [`Self::with_hits`].
+    pub hits: [f32; 4],
 }
 
 impl WaterUniform {
@@ -127,7 +131,17 @@ impl WaterUniform {
             fresnel: [f32::from(u8::from(water.fresnel)), water.fresnel_f0, 0.0, 0.0],
             color_diffuse: Vec3::from(water.color).extend(water.diffuse).to_array(),
             specular: Vec3::from(water.specular_color).extend(water.specular).to_array(),
+            hits: [0.0; 4],
         }
+    }
+
+    /// With the hits read as `ssr` says, `material` being the scene's Blinn-Phong specular
+    /// (`None`: unknown, the hits keep the camera's colour).
+    pub fn with_hits(self, ssr: &SsrSettings, material: Option<&crate::scene::BoatMaterial>) -> Self {
+        let reshade = ssr.reshade && material.is_some();
+        let material = material.copied().unwrap_or_default();
+        let flag = |on: bool| f32::from(u8::from(on));
+        Self { hits: [material.specular, material.shininess, flag(reshade), flag(ssr.enabled)], ..self }
     }
 }
 
@@ -301,10 +315,23 @@ mod tests {
     fn uniform_sizes_match_wgsl_layouts() {
         assert_eq!(std::mem::size_of::<CameraUniform>(), 5 * 64 + 32);
         assert_eq!(std::mem::size_of::<LightUniform>(), 48);
-        assert_eq!(std::mem::size_of::<WaterUniform>(), MAX_WAVES * 32 + 64);
+        assert_eq!(std::mem::size_of::<WaterUniform>(), MAX_WAVES * 32 + 80);
         assert_eq!(std::mem::size_of::<SsrUniform>(), 64);
         assert_eq!(std::mem::size_of::<BoatUniform>(), 3 * 64 + 32);
         assert_eq!(std::mem::size_of::<ProbeUniform>(), 2 * 64 + 48);
+    }
+
+    #[test]
+    fn hits_are_seen_from_the_water_only_with_a_material_and_the_setting() {
+        let water = WaterUniform::new(&WaterSettings::default(), 0.0);
+        let material = crate::scene::BoatMaterial { specular: 0.5, shininess: 20.0 };
+        let on = water.with_hits(&SsrSettings::default(), Some(&material));
+        assert_eq!(on.hits, [0.5, 20.0, 1.0, 1.0]);
+        assert_eq!(water.with_hits(&SsrSettings::default(), None).hits[2], 0.0, "no material: the camera's colour");
+        let seed = water.with_hits(&SsrSettings::seed(), Some(&material));
+        assert_eq!(seed.hits[2], 0.0, "the seed shows the camera's colour");
+        let off = water.with_hits(&SsrSettings { enabled: false, ..SsrSettings::default() }, Some(&material));
+        assert_eq!(off.hits[3], 0.0, "without the trace the probe answers alone");
     }
 
     #[test]

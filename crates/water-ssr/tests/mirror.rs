@@ -19,7 +19,8 @@ const MIN_IOU: f64 = 0.85;
 /// hit test (docs/method.md, "Exact hits"); the seed's march does not (0.172 / 0.075 / 0.246:
 /// SSR reuses what the camera sees, so surfaces hidden from it and the view-dependent highlight
 /// differ from the mirror, and the march's hits are a step long). Each method is also held to
-/// the FLIP it reaches below.
+/// the FLIP it reaches below; seeing the hits from the water point (docs/method.md, "Hits seen
+/// from the water") took camera 0 from 0.142 to 0.056 with Hi-Z.
 const TARGET_FLIP: f64 = 0.15;
 /// Margin over the measured FLIP, the same for every camera and method: lavapipe's
 /// rasterisation of the 320x180 test images moves a few silhouette pixels between LLVM
@@ -42,8 +43,8 @@ fn settings(method: TraceMethod) -> SsrSettings {
 fn measured(method: TraceMethod) -> [(f64, f64); 3] {
     match method {
         TraceMethod::Linear => [(0.931, 0.172), (0.943, 0.075), (0.891, 0.246)],
-        TraceMethod::Dda => [(0.953, 0.144), (0.970, 0.017), (0.946, 0.106)],
-        TraceMethod::HiZ => [(0.969, 0.142), (0.991, 0.015), (0.948, 0.100)],
+        TraceMethod::Dda => [(0.953, 0.060), (0.970, 0.017), (0.942, 0.102)],
+        TraceMethod::HiZ => [(0.969, 0.056), (0.991, 0.015), (0.944, 0.100)],
     }
 }
 

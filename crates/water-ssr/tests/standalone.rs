@@ -147,6 +147,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
             sky: &sky_settings,
             ssr: &ssr,
             probe: &water_ssr::uniforms::ProbeUniform::off(),
+            scene_material: None,
         },
     );
     let mut encoder = ctx.device.create_command_encoder(&Default::default());

@@ -54,7 +54,7 @@ impl Method {
             Method::HiZ => TraceMethod::HiZ.description(),
             Method::HiZHalf => "Hi-Z at half resolution, one ray per 2x2 pixels, depth- and normal-aware upsample",
             Method::HiZPlanar => {
-                "Hi-Z, and where its weight is below 1 the planar probe (the boat mirrored about the water plane) marched along the mirrored reflected ray"
+                "Hi-Z, and where its weight is below 1 and the screen cannot answer (the point off screen or hidden from the camera) the planar probe (the boat mirrored about the water plane) marched along the mirrored reflected ray; on flat water the probe, the exact mirror"
             }
             Method::Planar => {
                 "the planar probe alone, as wgpu's water example and three.js Water do it: the probe at the pixel, shifted by the wave normal; no trace"
@@ -63,12 +63,12 @@ impl Method {
     }
 
     /// The SSR settings that run this method, starting from the user's (flag-adjusted) ones:
-    /// the method and, for `linear`, validation off; for `hiz+planar` and `planar`, the planar
+    /// the method and, for `linear`, validation off and the camera's colour at hits; for `hiz+planar` and `planar`, the planar
     /// fallback (and for `planar`, the trace off and the peers' lookup); everything else as
     /// the user set it.
     pub fn settings(self, user: &SsrSettings) -> SsrSettings {
         match self {
-            Method::Linear => SsrSettings { method: TraceMethod::Linear, validation: HitValidation::off(), ..user.clone() },
+            Method::Linear => SsrSettings { method: TraceMethod::Linear, validation: HitValidation::off(), reshade: false, ..user.clone() },
             Method::LinearValidated => SsrSettings { method: TraceMethod::Linear, ..user.clone() },
             Method::Dda => SsrSettings { method: TraceMethod::Dda, ..user.clone() },
             Method::HiZ => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Full, ..user.clone() },

@@ -119,6 +119,7 @@ impl SplitPreset {
             SplitPreset::Seed => water_ssr::SsrSettings {
                 method: water_ssr::TraceMethod::Linear,
                 validation: water_ssr::HitValidation::off(),
+                reshade: false,
                 ..ssr.clone()
             },
             SplitPreset::NoRefine => water_ssr::SsrSettings { refine: false, ..ssr.clone() },

@@ -309,6 +309,7 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
         validation,
         fallback,
         planar,
+        reshade,
     } = s;
     ui.checkbox(enabled, "trace reflections");
     egui::ComboBox::from_label("fallback").selected_text(fallback.name()).show_ui(ui, |ui| {
@@ -327,6 +328,8 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
         });
     }
     ui.add_enabled_ui(*enabled, |ui| {
+        ui.checkbox(reshade, "hits seen from the water")
+            .on_hover_text("the hit's specular seen along the reflected ray, not from the camera");
         egui::ComboBox::from_label("method").selected_text(method.name()).show_ui(ui, |ui| {
             for m in TraceMethod::ALL {
                 ui.selectable_value(method, m, m.name()).on_hover_text(m.description());

@@ -14,7 +14,7 @@ use surface::{SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
 use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
-use crate::scene::MeshView;
+use crate::scene::{BoatMaterial, MeshView};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
@@ -56,6 +56,8 @@ pub struct WaterBindings {
     pub ssr: SsrTargets,
     surface_group: wgpu::BindGroup,
     shade_group: wgpu::BindGroup,
+    /// Whether the inputs had scene normals (seeing hits from the water needs them).
+    scene_normals: bool,
 }
 
 /// Where the water pass draws.
@@ -97,6 +99,11 @@ pub struct WaterFrame<'a> {
     pub ssr: &'a SsrSettings,
     /// How the shading reads [`WaterInputs::probe`]; zeroed: the fallback is off.
     pub probe: &'a ProbeUniform,
+    /// The Blinn-Phong specular that [`WaterInputs::scene_color`] holds, lit from `camera`
+    /// with [`WaterFrame::sun`]: with it, [`WaterInputs::scene_normal`] and
+    /// [`SsrSettings::reshade`], each hit is seen from the water point instead
+    /// (`docs/method.md`, "Hits seen from the water"); `None`: the hits keep the camera's colour.
+    pub scene_material: Option<&'a BoatMaterial>,
 }
 
 /// Water mesh, Gerstner displacement, SSR and shading.
@@ -106,6 +113,7 @@ pub struct WaterPass {
     shade: WaterShadePass,
     no_clip: wgpu::TextureView,
     no_probe: wgpu::TextureView,
+    no_normal: wgpu::TextureView,
 }
 
 impl WaterPass {
@@ -117,6 +125,7 @@ impl WaterPass {
             shade: WaterShadePass::new(device, output_format),
             no_clip: far_depth_texel(device, queue),
             no_probe: super::texel_view(device, "WaterPass::no_probe", crate::targets::SCENE_COLOR_FORMAT, wgpu::TextureUsages::empty()),
+            no_normal: super::texel_view(device, "WaterPass::no_normal", NORMAL_FORMAT, wgpu::TextureUsages::empty()),
         }
     }
 
@@ -146,10 +155,11 @@ impl WaterPass {
                 // Without a probe: a transparent texel and the far-plane depth ("nothing").
                 probe_color: inputs.probe.map_or(&self.no_probe, |p| p.0),
                 probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.1),
+                scene_normal: inputs.scene_normal.unwrap_or(&self.no_normal),
             },
         );
         let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
-        WaterBindings { surface_position, surface_normal, ssr, surface_group, shade_group }
+        WaterBindings { surface_position, surface_normal, ssr, surface_group, shade_group, scene_normals: inputs.scene_normal.is_some() }
     }
 
     /// Uploads this frame's uniforms and water mesh (built for `frame.camera`, see
@@ -157,10 +167,11 @@ impl WaterPass {
     pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bindings: &WaterBindings, frame: &WaterFrame<'_>) {
         let camera = CameraUniform::new(frame.camera, frame.size.0, frame.size.1);
         let water = WaterUniform::new(frame.water, frame.time);
+        let shading = water.with_hits(frame.ssr, frame.scene_material.filter(|_| bindings.scene_normals));
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
         self.surface.prepare(device, queue, (&camera, &water), &mesh);
         self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr);
-        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &water, frame.probe);
+        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe);
     }
 
     /// Records the surface, the trace and the shading over `targets.color`.

@@ -31,6 +31,8 @@ pub struct ShadeInputs<'a> {
     pub probe_color: &'a wgpu::TextureView,
     /// The planar probe's depth, `Depth32Float`.
     pub probe_depth: &'a wgpu::TextureView,
+    /// The scene's normals turned toward the camera (float, xyz), or a zero texel.
+    pub scene_normal: &'a wgpu::TextureView,
 }
 
 /// Shades the water pixels over a colour target.
@@ -94,6 +96,7 @@ impl WaterShadePass {
                 sampler_entry(7),
                 texture_entry(8, float, d2),
                 texture_entry(9, wgpu::TextureSampleType::Depth, d2),
+                texture_entry(10, unfilterable, d2),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -144,6 +147,7 @@ impl WaterShadePass {
                 wgpu::BindGroupEntry { binding: 7, resource: wgpu::BindingResource::Sampler(&self.sampler) },
                 wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe_color) },
                 wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe_depth) },
+                wgpu::BindGroupEntry { binding: 10, resource: view(inputs.scene_normal) },
             ],
         })
     }
