@@ -181,9 +181,12 @@ impl SplitPreset {
     /// B's settings for A's `ssr`.
     pub fn apply(self, ssr: &SsrSettings) -> SsrSettings {
         match self {
-            SplitPreset::Seed => {
-                SsrSettings { method: water_ssr::TraceMethod::Linear, validation: water_ssr::HitValidation::off(), ..ssr.clone() }
-            }
+            SplitPreset::Seed => SsrSettings {
+                method: water_ssr::TraceMethod::Linear,
+                validation: water_ssr::HitValidation::off(),
+                reshade: false,
+                ..ssr.clone()
+            },
             SplitPreset::NoRefine => SsrSettings { refine: false, ..ssr.clone() },
             SplitPreset::NoSsr => SsrSettings { enabled: false, ..ssr.clone() },
             SplitPreset::Same => ssr.clone(),
