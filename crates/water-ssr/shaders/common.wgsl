@@ -45,8 +45,8 @@ fn inside_unit_square(uv: vec2<f32>) -> bool {
 
 // Blinn-Phong's specular term (report, "Background": I_S = k_S M_S I_L (n.h)^m) of a surface
 // with unit normal `n` seen along unit `v` (toward the viewer), lit by a sun of colour `sun`
-// in unit direction `l`: the boat's shading, and the water's view correction of the hits it
-// reflects (docs/method.md, "Hits seen from the water").
+// in unit direction `l`: the boat's and the water's shading, and the water's view correction
+// of the hits it reflects (docs/method.md, "Hits seen from the water").
 fn blinn_phong_specular(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, sun: vec3<f32>, k_s: f32, shininess: f32) -> vec3<f32> {
     if dot(n, l) <= 0.0 {
         return vec3<f32>(0.0);

@@ -88,8 +88,8 @@ fn scene_distance(texel: vec2<i32>) -> f32 {
 // Whether the camera sees the point `x` from the side the reflected ray `r` meets it: then
 // the trace had it on screen, and the probe, a single-layer depth image seen from elsewhere,
 // has nothing to add there. Off screen, hidden behind nearer geometry, seen from its other
-// side or lying between the pixel centres of a silhouette (the depth buffer holds no sample
-// of it), the point is the probe's to answer.
+// side, or just past an edge seen from the side the ray does not meet, the point is the
+// probe's to answer.
 fn trace_could_see(x: vec3<f32>, r: vec3<f32>) -> bool {
     let clip = camera.view_proj * vec4<f32>(x, 1.0);
     let uv = uv_from_ndc(clip.xy / clip.w);
@@ -128,14 +128,9 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     let n = textureLoad(surface_normal, texel, 0).xyz;
     let v = normalize(camera.eye.xyz - world);
     let l = light.sun_dir.xyz;
-    let h = normalize(l + v);
-    let n_dot_l = dot(n, l);
     let body = water.color_diffuse.rgb;
-    let diffuse = body * (light.ambient.rgb + light.sun_color.rgb * water.color_diffuse.a * max(n_dot_l, 0.0));
-    var specular = vec3<f32>(0.0);
-    if n_dot_l > 0.0 {
-        specular = water.specular.a * water.specular.rgb * light.sun_color.rgb * pow(max(dot(n, h), 0.0), water.shininess);
-    }
+    let diffuse = body * (light.ambient.rgb + light.sun_color.rgb * water.color_diffuse.a * max(dot(n, l), 0.0));
+    let specular = water.specular.rgb * blinn_phong_specular(n, v, l, light.sun_color.rgb, water.specular.a, water.shininess);
     let r = reflect(-v, n);
     let sky = textureSampleLevel(sky_cube, linear_sampler, r, 0.0).rgb;
 

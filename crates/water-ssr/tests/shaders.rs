@@ -52,7 +52,7 @@ fn each_trace_module_holds_exactly_its_own_method() {
         assert_eq!(source.matches("fn trace_ray(").count(), 1, "{method}");
     }
     assert!(shaders::ssr_trace_module(water_ssr::TraceMethod::HiZ).contains("hiz_finest_test"));
-    assert!(shaders::ssr_trace_module(water_ssr::TraceMethod::Dda).contains("dda_test"));
+    assert!(shaders::ssr_trace_module(water_ssr::TraceMethod::Dda).contains("dda_sample"));
 }
 
 #[test]

@@ -165,15 +165,17 @@ mod tests {
         let image = image::open(&path).unwrap().to_rgb8();
         std::fs::remove_file(&path).unwrap();
         assert_eq!(image.dimensions(), PLOT_SIZE);
-        // Two line colours (Palette99's first two) and black text, over white.
+        // Two line colours (Palette99's first two) over white: each line and its markers,
+        // two pixels wide, measured 1243 pixels.
         let count = |want: RGBColor| image.pixels().filter(|p| p.0 == [want.0, want.1, want.2]).count();
         let (first, second) = (Palette99::pick(0).to_rgba(), Palette99::pick(1).to_rgba());
         let lines = [RGBColor(first.0, first.1, first.2), RGBColor(second.0, second.1, second.2)];
         for color in lines {
-            assert!(count(color) > 200, "a line and its markers in {color:?}: {} pixels", count(color));
+            assert!(count(color) > 1000, "a line and its markers in {color:?}: {} pixels", count(color));
         }
-        let dark = image.pixels().filter(|p| p.0.iter().all(|&c| c < 80)).count();
-        assert!(dark > 2000, "axes, ticks and text drawn: {dark} dark pixels");
+        // The caption's band holds only the caption's text: measured 694 dark pixels there.
+        let caption = image.enumerate_pixels().filter(|(_, y, p)| *y < 36 && p.0.iter().all(|&c| c < 80)).count();
+        assert!(caption > 500, "the caption drawn in the embedded font: {caption} dark pixels");
     }
 
     #[test]

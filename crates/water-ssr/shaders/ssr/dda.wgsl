@@ -66,10 +66,6 @@ fn dda_sample(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> u32 {
     return DDA_HIT;
 }
 
-fn dda_test(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> bool {
-    return dda_sample(ray, t, half, hit) == DDA_HIT;
-}
-
 // Where in [lo, hi] the ray's depth equals `surface` (eye depth): -Q.z / k is a ratio of
 // affine functions of t, so the crossing solves a linear equation. Near the vanishing point
 // one step spans metres of depth, and its middle would misplace the hit.
@@ -91,7 +87,7 @@ fn dda_refine(ray: DdaRay, t: f32, stride: f32, start: f32, hit: ptr<function, H
     var refined: Hit;
     refined.fetches = (*hit).fetches;
     while fine < t {
-        if dda_test(ray, fine, 0.5, &refined) {
+        if dda_sample(ray, fine, 0.5, &refined) == DDA_HIT {
             *hit = refined;
             return;
         }

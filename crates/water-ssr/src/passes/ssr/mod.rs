@@ -203,6 +203,12 @@ pub struct SsrPass {
 }
 
 impl SsrPass {
+    /// The zero normal texel bound where a scene gives no normals (nothing is refused as a
+    /// back face); the water's shading binds the same one.
+    pub(crate) fn no_normal(&self) -> &wgpu::TextureView {
+        &self.no_normal
+    }
+
     /// Builds the pyramid and trace pipelines.
     pub fn new(device: &wgpu::Device) -> Self {
         let fragment = wgpu::ShaderStages::FRAGMENT;

@@ -113,7 +113,6 @@ pub struct WaterPass {
     shade: WaterShadePass,
     no_clip: wgpu::TextureView,
     no_probe: wgpu::TextureView,
-    no_normal: wgpu::TextureView,
 }
 
 impl WaterPass {
@@ -125,7 +124,6 @@ impl WaterPass {
             shade: WaterShadePass::new(device, output_format),
             no_clip: far_depth_texel(device, queue),
             no_probe: super::texel_view(device, "WaterPass::no_probe", crate::targets::SCENE_COLOR_FORMAT, wgpu::TextureUsages::empty()),
-            no_normal: super::texel_view(device, "WaterPass::no_normal", NORMAL_FORMAT, wgpu::TextureUsages::empty()),
         }
     }
 
@@ -155,7 +153,7 @@ impl WaterPass {
                 // Without a probe: a transparent texel and the far-plane depth ("nothing").
                 probe_color: inputs.probe.map_or(&self.no_probe, |p| p.0),
                 probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.1),
-                scene_normal: inputs.scene_normal.unwrap_or(&self.no_normal),
+                scene_normal: inputs.scene_normal.unwrap_or(self.ssr.no_normal()),
             },
         );
         let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
