@@ -71,7 +71,9 @@ fn perturb(line: &str) -> String {
     let value = rest.split(" #").next().unwrap().trim();
     let num = |s: &str| -> String {
         match s.trim().parse::<i64>() {
-            Ok(i) => (i / 2).to_string(),
+            // Halved, or raised where halving would leave the range (a stride of 1).
+            Ok(i) if i > 1 => (i / 2).to_string(),
+            Ok(i) => (i + 1).to_string(),
             Err(_) => format!("{}", s.trim().parse::<f64>().unwrap() * 0.5 + 0.001),
         }
     };

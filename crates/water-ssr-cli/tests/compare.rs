@@ -51,15 +51,15 @@ fn number(row: &Value, key: &str) -> f64 {
 const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
     ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.168),
-    ("calm", "dda", 0.937, 0.014, 0.059, 0.109),
+    ("calm", "dda", 0.950, 0.008, 0.046, 0.101),
     ("calm", "hiz", 0.953, 0.006, 0.046, 0.100),
     ("top-down", "linear", 0.705, 0.455, 0.162, 0.506),
     ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
-    ("top-down", "dda", 0.619, 0.025, 0.378, 0.372),
-    ("top-down", "hiz", 0.619, 0.025, 0.378, 0.372),
+    ("top-down", "dda", 0.608, 0.006, 0.390, 0.364),
+    ("top-down", "hiz", 0.608, 0.006, 0.390, 0.364),
     ("calm", "hiz+planar", 1.000, 0.000, 0.000, 0.005),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.879, 0.050, 0.100, 0.283),
+    ("top-down", "hiz+planar", 0.875, 0.046, 0.104, 0.282),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -130,8 +130,8 @@ fn compare_on_calm_and_top_down() {
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map). Judged at the size, 640x360, where the
-    // hull's side owns pixels. Measured: Hi-Z alone misses 15.4% with 0.4% false; with the
-    // fallback 3.1% and 1.9%, 180 of 220 unavoidable misses filled, 13 pixels made wrong. The
+    // hull's side owns pixels. Measured: Hi-Z alone misses 14.2% with 0.2% false; with the
+    // fallback 2.4% and 1.8%, 178 of 213 unavoidable misses filled, 13 pixels made wrong. The
     // issue's target, no more false hits than Hi-Z alone, is not met: the probe's outline is a
     // pixel wide of the truth where it fills (docs/method.md).
     let large = dir.join("top-down-640.json");
@@ -143,7 +143,7 @@ fn compare_on_calm_and_top_down() {
     let missed = number(filled, "missed_hit_rate");
     eprintln!("top-down 640x360 hiz+planar: missed {missed:.3}, false {:.3}, {}", number(filled, "false_hit_rate"), filled["fallback"]);
     assert!(missed <= 0.05, "top-down with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
-    assert!(number(filled, "false_hit_rate") <= 0.019 + MARGIN, "top-down with the planar fallback: false hits {filled}");
+    assert!(number(filled, "false_hit_rate") <= 0.018 + MARGIN, "top-down with the planar fallback: false hits {filled}");
     let effect = &filled["fallback"];
     let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
     assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");

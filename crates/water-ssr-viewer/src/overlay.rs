@@ -133,7 +133,7 @@ mod tests {
         assert!(describe(&a).starts_with("linear") && describe(&a).contains("+ 8 binary-search steps"));
         assert_eq!(describe(&SsrSettings::default()), "hiz, thickness 0.8 m");
         assert!(describe(&SsrSettings::seed()).ends_with(", no validation"));
-        assert!(describe(&SsrSettings { method: TraceMethod::Dda, ..a }).starts_with("dda, stride 2 px"));
+        assert!(describe(&SsrSettings { method: TraceMethod::Dda, ..a }).starts_with("dda, stride 1 px"));
     }
 
     #[test]

@@ -367,9 +367,11 @@ pub struct SsrSettings {
     /// the depth buffer, in metres. Range (0, 100]. A ray counts as hitting when it passes at
     /// most this far behind the surface; it also scales the confidence fade.
     pub thickness: f32,
-    /// [`TraceMethod::Dda`]: pixels advanced per step along the major axis. Range 1..=64.
-    /// Cost: fetches fall as 1/stride; a hit is refined pixel by pixel (at most `stride - 1`
-    /// more fetches).
+    /// [`TraceMethod::Dda`] (and Hi-Z's rays toward the eye, which the DDA traces): pixels
+    /// advanced per step along the major axis. Range 1..=64. Cost: fetches fall as 1/stride;
+    /// a hit is refined pixel by pixel (at most `stride - 1` more fetches). The default, 1,
+    /// samples every pixel: at 2, surfaces one pixel wide fall between the samples
+    /// (`grazing`'s DDA missed 3.0% of the true hits at 640x360, against 1.7% at 1).
     pub stride: u32,
     /// [`TraceMethod::Dda`]: per-pixel offset of the first step, as a fraction of `stride`,
     /// in [0, 1]. Hides the banding of large strides behind noise; 0 = off.
@@ -407,7 +409,7 @@ impl Default for SsrSettings {
             refine_steps: 8,
             refine_bias: 0.01,
             thickness: 0.8,
-            stride: 2,
+            stride: 1,
             jitter: 0.0,
             max_iterations: 400,
             hiz_start_steps: 2,

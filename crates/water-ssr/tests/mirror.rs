@@ -43,7 +43,7 @@ fn settings(method: TraceMethod) -> SsrSettings {
 fn measured(method: TraceMethod) -> [(f64, f64); 3] {
     match method {
         TraceMethod::Linear => [(0.931, 0.172), (0.943, 0.075), (0.891, 0.246)],
-        TraceMethod::Dda => [(0.953, 0.060), (0.970, 0.017), (0.942, 0.102)],
+        TraceMethod::Dda => [(0.969, 0.058), (0.982, 0.015), (0.941, 0.099)],
         TraceMethod::HiZ => [(0.969, 0.056), (0.991, 0.015), (0.944, 0.100)],
     }
 }

@@ -145,8 +145,10 @@ fn dda_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     // out of the loop; a refused one resumes the march, up to MAX_REFUSALS times.
     var refusals = 0u;
     // Whether the last sample had the ray in front of the surface: a pass behind right after
-    // it is a candidate too (`Hit::passed_behind`), for the exact test to prove.
-    var was_front = false;
+    // it is a candidate too (`Hit::passed_behind`), for the exact test to prove. The origin
+    // is visible water, in front of everything drawn there: a ray behind the surface at its
+    // first sample met it within that first step (a contact hit at the hull's waterline).
+    var was_front = true;
     loop {
         var candidate: Hit;
         var found = false;

@@ -10,7 +10,9 @@
 //   when it crossed the cell;
 // - behind it, it descends a level;
 // - behind the stored depth at the finest level it has hit, if by at most `thickness`;
-//   a ray that passed behind a thicker surface steps on beside it at the finest level.
+//   a ray that passed behind a thicker surface steps on beside it at the finest level,
+//   unless it was in front of everything just before: then it may have crossed a surface
+//   too steep or thin to own that texel, and the exact test judges it (`Hit::passed_behind`).
 // The walk covers only the part of the segment inside the pyramid's occupied bounds (the
 // screen rectangle of everything drawn); the first `hiz_start_steps` cells are walked at the
 // finest level, for contact hits next to the origin; `max_iterations` caps the loop. Rays
@@ -93,6 +95,10 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     // the march past its texel, up to MAX_REFUSALS times.
     var refusals = 0u;
     var resume = 0.0;
+    // As in ssr/dda.wgsl: a pass behind a thick surface right after the ray was in front of
+    // everything is a candidate too, for the exact test to prove (`Hit::passed_behind`); the
+    // origin is visible water, in front of everything drawn there.
+    var was_front = true;
     loop {
     while iterations < ssr.max_iterations && t <= span.y {
         iterations += 1u;
@@ -125,6 +131,7 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
                 }
             } else {
                 t = t_cell;
+                was_front = true;
                 // The first cells are walked at the finest level: contact hits next to the
                 // origin, where climbing would overshoot them.
                 if iterations > ssr.hiz_start_steps {
@@ -133,10 +140,18 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
             }
         } else if level == 0 {
             // Behind the finest stored surface: a hit, or a pass behind a thick one.
-            if hiz_finest_test(p, hiz_at(ray, t_cell).z, &hit) && hit.found {
-                resume = t_cell;
-                break;
+            if hiz_finest_test(p, hiz_at(ray, t_cell).z, &hit) {
+                if !hit.found && was_front && has_flag(SSR_EXACT) {
+                    hit.uv = p.xy;
+                    hit.passed_behind = true;
+                    hit.found = true;
+                }
+                if hit.found {
+                    resume = t_cell;
+                    break;
+                }
             }
+            was_front = false;
             t = t_cell;
         } else {
             level -= 1;
@@ -146,6 +161,8 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
         break;
     }
     hit.found = false;
+    hit.passed_behind = false;
+    was_front = false;
     refusals += 1u;
     if refusals >= MAX_REFUSALS {
         break;
