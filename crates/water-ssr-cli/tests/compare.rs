@@ -51,15 +51,15 @@ fn number(row: &Value, key: &str) -> f64 {
 const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
     ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.168),
-    ("calm", "dda", 0.950, 0.008, 0.046, 0.101),
-    ("calm", "hiz", 0.953, 0.006, 0.046, 0.100),
+    ("calm", "dda", 0.953, 0.008, 0.043, 0.099),
+    ("calm", "hiz", 0.958, 0.003, 0.041, 0.094),
     ("top-down", "linear", 0.705, 0.455, 0.162, 0.506),
     ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
-    ("top-down", "dda", 0.608, 0.006, 0.390, 0.364),
-    ("top-down", "hiz", 0.608, 0.006, 0.390, 0.364),
+    ("top-down", "dda", 0.612, 0.006, 0.386, 0.362),
+    ("top-down", "hiz", 0.612, 0.006, 0.386, 0.362),
     ("calm", "hiz+planar", 1.000, 0.000, 0.000, 0.005),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.875, 0.046, 0.104, 0.282),
+    ("top-down", "hiz+planar", 0.879, 0.046, 0.100, 0.280),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -130,8 +130,8 @@ fn compare_on_calm_and_top_down() {
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map). Judged at the size, 640x360, where the
-    // hull's side owns pixels. Measured: Hi-Z alone misses 14.2% with 0.2% false; with the
-    // fallback 2.4% and 1.8%, 178 of 213 unavoidable misses filled, 13 pixels made wrong. The
+    // hull's side owns pixels. Measured: Hi-Z alone misses 13.5% with 0.2% false; with the
+    // fallback 1.8% and 1.8%, 176 of 208 unavoidable misses filled, 13 pixels made wrong. The
     // issue's target, no more false hits than Hi-Z alone, is not met: the probe's outline is a
     // pixel wide of the truth where it fills (docs/method.md).
     let large = dir.join("top-down-640.json");

@@ -43,8 +43,8 @@ fn settings(method: TraceMethod) -> SsrSettings {
 fn measured(method: TraceMethod) -> [(f64, f64); 3] {
     match method {
         TraceMethod::Linear => [(0.931, 0.172), (0.943, 0.075), (0.891, 0.246)],
-        TraceMethod::Dda => [(0.969, 0.058), (0.982, 0.015), (0.941, 0.099)],
-        TraceMethod::HiZ => [(0.969, 0.056), (0.991, 0.015), (0.944, 0.100)],
+        TraceMethod::Dda => [(0.969, 0.058), (0.982, 0.014), (0.947, 0.099)],
+        TraceMethod::HiZ => [(0.973, 0.060), (0.994, 0.012), (0.954, 0.089)],
     }
 }
 
@@ -342,8 +342,8 @@ fn off_screen_share(ctx: &water_ssr::GpuContext, scene: &Scene, camera: Camera) 
 
 /// The boat above the top edge of the frame, at least 80% of it off screen, its reflection on
 /// screen: the trace cannot reach what is not on screen, the planar fallback can
-/// (`docs/method.md`, "The planar fallback"). Measured: 87% off screen, Hi-Z alone IoU 0.081,
-/// with the fallback 1.000 (FLIP 0.004).
+/// (`docs/method.md`, "The planar fallback"). Measured: 87% off screen, Hi-Z alone IoU 0.092,
+/// with the fallback 1.000 (FLIP 0.003).
 #[test]
 fn the_planar_fallback_reflects_a_boat_mostly_off_screen() {
     let ctx = context();

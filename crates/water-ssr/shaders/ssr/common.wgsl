@@ -56,9 +56,21 @@ struct Hit {
     // was in front of the surface before it: it may have crossed one too steep to own a
     // pixel there (a hull's side seen from above), which only the exact test can prove.
     passed_behind: bool,
+    // The candidate is a pass in front of the finest stored surface, within the depth slack of
+    // it (Hi-Z only): where one pixel spans more depth than the sample's precision, the
+    // surface it stands for may reach the ray inside the pixel, which only the exact test
+    // can prove (it is marked `passed_behind` too: it stands only where the test proves it).
+    near_front: bool,
     // Depth or pyramid texels read.
     fetches: u32,
 };
+
+// How far a depth sample may lie from a surface point at eye depth `depth` and still hold it
+// (DEPTH_SLACK, generated from the Rust value, by which the reference also tells whether a
+// hit point is on screen).
+fn depth_slack(depth: f32) -> f32 {
+    return DEPTH_SLACK.x + DEPTH_SLACK.y * depth;
+}
 
 // NDC depth of pyramid texel `coord` of `level`.
 fn pyramid_depth(coord: vec2<u32>, level: u32) -> f32 {

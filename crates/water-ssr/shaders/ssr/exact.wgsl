@@ -31,6 +31,10 @@ struct ExactHit {
     // along the ray, view-space metres.
     texel: vec2<i32>,
     distance: f32,
+    // The met triangle's plane normal, view space, not unit.
+    normal: vec3<f32>,
+    // The walk found it (the triangle met is not shown around the candidate).
+    walked: bool,
     // Triangle ids read.
     fetches: u32,
 };
@@ -49,6 +53,8 @@ struct TriangleTest {
     // ... inside the triangle, at distance t.
     inside: bool,
     t: f32,
+    // The plane's normal, view space, not unit.
+    normal: vec3<f32>,
     // Outside it, the edge to cross toward the crossing point: the one opposite the vertex
     // whose barycentric coordinate is most negative (0, 1, 2).
     exit: u32,
@@ -75,6 +81,7 @@ fn ray_triangle(origin: vec3<f32>, dir: vec3<f32>, id: u32) -> TriangleTest {
     let v = dot(dir, q) * inv;
     let w = vec3<f32>(1.0 - u - v, u, v);
     out.t = dot(e2, q) * inv;
+    out.normal = cross(e1, e2);
     out.crosses = out.t > 0.0;
     out.inside = out.crosses && all(w >= vec3<f32>(-1e-6));
     out.exit = select(select(2u, 1u, w.y <= w.z), 0u, w.x <= min(w.y, w.z));
@@ -144,6 +151,7 @@ fn exact_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> ExactHit {
         if test.inside && test.t < out.distance {
             out.found = true;
             out.distance = test.t;
+            out.normal = test.normal;
             best = id;
         }
     }
@@ -172,6 +180,7 @@ fn exact_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> ExactHit {
     out.distance = distance;
     out.known = walk != WALK_UNKNOWN;
     out.found = walk == WALK_HIT;
+    out.walked = true;
     out.texel = texel;
     return out;
 }
@@ -199,6 +208,46 @@ fn exact_hit_uv(origin: vec3<f32>, dir: vec3<f32>, e: ExactHit) -> vec2<f32> {
     return select(projected, vec2<f32>(e.texel) + 0.5, mixed) / size;
 }
 
+// Whether the ray meets the plane of `normal` at distance `t` on the face the camera sees: the
+// eye (the view-space origin) and the ray's origin lie on the same side of it.
+fn meets_front(origin: vec3<f32>, dir: vec3<f32>, normal: vec3<f32>, t: f32) -> bool {
+    return dot(normal, -(origin + dir * t)) * dot(normal, -dir) > 0.0;
+}
+
+// Pixels searched each way around a candidate by `nearer_front_hit`.
+const FRONT_SEARCH_RADIUS: i32 = 4;
+
+// `e` met its triangle from behind (the camera sees the other face, which the back-face test
+// refuses). Returns the nearer triangle met on the face the camera sees, of those shown within
+// FRONT_SEARCH_RADIUS pixels of `texel`, if any, else `e`. From above, the hull's side just
+// under its rim is steep: the triangles the ray meets there own pixels rows away from where it
+// passes them, while the rim's top, met from below a little farther on, owns the candidate's.
+// Measured at 640x360, top-down's Hi-Z avoidable misses: 1.3% without the search, 1.1% with
+// a radius of 2, 1.0% with 3, 0.9% with 4.
+fn nearer_front_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>, e: ExactHit) -> ExactHit {
+    var out = e;
+    let size = vec2<i32>(screen_size());
+    let side = 2 * FRONT_SEARCH_RADIUS + 1;
+    for (var k = 0; k < side * side; k++) {
+        let at = texel + vec2<i32>(k % side, k / side) - FRONT_SEARCH_RADIUS;
+        if any(at < vec2<i32>(0)) || any(at >= size) {
+            continue;
+        }
+        let id = textureLoad(scene_triangle, at, 0).r;
+        out.fetches += 1u;
+        if id == 0u {
+            continue;
+        }
+        let test = ray_triangle(origin, dir, id);
+        if test.inside && test.t < out.distance && meets_front(origin, dir, test.normal, test.t) {
+            out.distance = test.t;
+            out.normal = test.normal;
+            out.texel = at;
+        }
+    }
+    return out;
+}
+
 // Applies the exact test to a candidate at `texel`: returns false when it proves the ray
 // passes beside the surface there; otherwise true, with `hit` moved to the triangle met.
 // Without triangle ids there, or with the test off, a candidate the thickness test accepted
@@ -207,10 +256,25 @@ fn confirm_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>, hit: ptr<fun
     if !has_flag(SSR_EXACT) {
         return !(*hit).passed_behind;
     }
-    let e = exact_hit(origin, dir, texel);
+    var e = exact_hit(origin, dir, texel);
+    if e.found && !e.walked && !meets_front(origin, dir, e.normal, e.distance) {
+        e = nearer_front_hit(origin, dir, texel, e);
+    }
     (*hit).fetches += e.fetches;
     if !e.known {
         return !(*hit).passed_behind;
+    }
+    if (*hit).near_front && e.walked && e.found {
+        // A near pass the walk proves meets a triangle that owns no pixel around it. It
+        // stands where the depth buffer holds the same surface where the point projects (the
+        // reference's test of a hit point on screen), and takes that pixel's colour.
+        let q = project_uvz(origin + dir * e.distance);
+        let at = texel_at(q.xy);
+        let depth = eye_depth(q.xy, q.z);
+        if abs(eye_depth(q.xy, textureLoad(scene_depth, at, 0)) - depth) >= depth_slack(depth) {
+            return false;
+        }
+        e.texel = at;
     }
     if !e.found {
         return false;

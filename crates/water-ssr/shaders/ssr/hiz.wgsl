@@ -12,7 +12,9 @@
 // - behind the stored depth at the finest level it has hit, if by at most `thickness`;
 //   a ray that passed behind a thicker surface steps on beside it at the finest level,
 //   unless it was in front of everything just before: then it may have crossed a surface
-//   too steep or thin to own that texel, and the exact test judges it (`Hit::passed_behind`).
+//   too steep or thin to own that texel, and the exact test judges it (`Hit::passed_behind`);
+// - in front of the finest stored surface across a texel, but leaving it within the depth
+//   slack of that surface, it is a near pass, which the exact test judges (`Hit::near_front`).
 // The walk covers only the part of the segment inside the pyramid's occupied bounds (the
 // screen rectangle of everything drawn); the first `hiz_start_steps` cells are walked at the
 // finest level, for contact hits next to the origin; `max_iterations` caps the loop. Rays
@@ -51,6 +53,19 @@ fn hiz_finest_test(p: vec3<f32>, exit_z: f32, hit: ptr<function, Hit>) -> bool {
         (*hit).found = true;
     }
     return true;
+}
+
+// Whether the ray, in front of the finest stored surface across its texel, leaves the texel
+// (at `exit`) within the depth slack of that surface: a near pass (`Hit::near_front`), which
+// the exact test judges. Far away one pixel spans more depth than that, and the surface a
+// sample stands for can reach a ray that passes in front of the sample itself; measured at
+// 640x360, far-away's Hi-Z avoidable misses 1.4% -> 0.8%.
+fn hiz_near_pass(exit: vec3<f32>, surface_z: f32) -> bool {
+    if !has_flag(SSR_EXACT) || surface_z >= 1.0 {
+        return false;
+    }
+    let surface = eye_depth(exit.xy, surface_z);
+    return surface - eye_depth(exit.xy, exit.z) < depth_slack(surface);
 }
 
 fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
@@ -130,6 +145,14 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
                     level -= 1;
                 }
             } else {
+                if level == 0 && hiz_near_pass(hiz_at(ray, t_cell), surface_z) {
+                    hit.uv = p.xy;
+                    hit.passed_behind = true;
+                    hit.near_front = true;
+                    hit.found = true;
+                    resume = t_cell;
+                    break;
+                }
                 t = t_cell;
                 was_front = true;
                 // The first cells are walked at the finest level: contact hits next to the
@@ -162,6 +185,7 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     }
     hit.found = false;
     hit.passed_behind = false;
+    hit.near_front = false;
     was_front = false;
     refusals += 1u;
     if refusals >= MAX_REFUSALS {
