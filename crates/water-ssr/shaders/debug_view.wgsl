@@ -33,16 +33,16 @@ struct DebugParams {
 @group(0) @binding(1) var final_color: texture_2d<f32>;
 @group(0) @binding(2) var reflection: texture_2d<f32>;
 @group(0) @binding(3) var aux: texture_2d<f32>;
-@group(0) @binding(4) var depth: texture_depth_2d;
+@group(0) @binding(4) var depth: depth_texture;
 @group(0) @binding(5) var color_sampler: sampler;
-@group(0) @binding(6) var scene_depth: texture_depth_2d;
+@group(0) @binding(6) var scene_depth: depth_texture;
 // The scene's camera-facing world normals.
 @group(0) @binding(7) var scene_normal: texture_2d<f32>;
 // The water's world position (w = 1 on water) and analytic normal.
 @group(0) @binding(8) var surface_position: texture_2d<f32>;
 @group(0) @binding(9) var surface_normal: texture_2d<f32>;
-// The min-depth pyramid and where its levels lie.
-@group(0) @binding(10) var<storage, read> pyramid: array<f32>;
+// The min-depth pyramid (`pyramid: array<f32>`, declared by the module builder: shaders.rs,
+// read_only_arrays) and where its levels lie.
 @group(0) @binding(11) var<uniform> pyramid_layout: PyramidLayout;
 // The planar probe's colour (premultiplied, alpha = coverage).
 @group(0) @binding(12) var probe_color: texture_2d<f32>;
@@ -91,9 +91,9 @@ fn texel_of(uv: vec2<f32>, size: vec2<u32>) -> vec2<i32> {
 // The world normal of what the final image shows at `texel`: the scene where it lies in
 // front of the water (or where there is no water), else the water.
 fn shown_normal(texel: vec2<i32>) -> vec3<f32> {
-    let scene = textureLoad(scene_depth, texel, 0);
+    let scene = load_depth(scene_depth, texel);
     let water = textureLoad(surface_position, texel, 0).w > 0.5;
-    if scene < 1.0 && (!water || scene <= textureLoad(depth, texel, 0)) {
+    if scene < 1.0 && (!water || scene <= load_depth(depth, texel)) {
         return textureLoad(scene_normal, texel, 0).xyz;
     }
     if water {
@@ -130,7 +130,7 @@ fn debug_color(uv: vec2<f32>) -> vec3<f32> {
     let size = textureDimensions(depth);
     let texel = texel_of(uv, size);
     if params.mode == VIEW_DEPTH {
-        return depth_grey((vec2<f32>(texel) + 0.5) / vec2<f32>(size), textureLoad(depth, texel, 0));
+        return depth_grey((vec2<f32>(texel) + 0.5) / vec2<f32>(size), load_depth(depth, texel));
     }
     if params.mode == VIEW_NORMALS {
         let n = shown_normal(texel);

@@ -69,7 +69,7 @@ fn probe_texel(uv: vec2<f32>) -> vec2<i32> {
 
 // Linear view depth stored in the probe at `uv`; far beyond anything where nothing was drawn.
 fn probe_stored_depth(uv: vec2<f32>) -> f32 {
-    let d = textureLoad(probe_depth, probe_texel(uv), 0);
+    let d = load_depth(probe_depth, probe_texel(uv));
     return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
 }
 
@@ -159,7 +159,7 @@ fn probe_offset(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
     if !inside_unit_square(uv) {
         return out;
     }
-    let depth = textureLoad(probe_depth, probe_texel(uv), 0);
+    let depth = load_depth(probe_depth, probe_texel(uv));
     if depth >= 1.0 {
         return out;
     }

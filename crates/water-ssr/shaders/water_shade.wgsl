@@ -22,12 +22,12 @@
 @group(1) @binding(2) var ssr_hit: texture_2d<f32>;
 @group(1) @binding(3) var ssr_fetches: texture_2d<f32>;
 @group(1) @binding(4) var scene_color: texture_2d<f32>;
-@group(1) @binding(5) var scene_depth: texture_depth_2d;
+@group(1) @binding(5) var scene_depth: depth_texture;
 @group(1) @binding(6) var sky_cube: texture_cube<f32>;
 @group(1) @binding(7) var linear_sampler: sampler;
 // The planar probe: premultiplied colour (a: coverage) and depth; 1x1 stand-ins when off.
 @group(1) @binding(8) var probe_color: texture_2d<f32>;
-@group(1) @binding(9) var probe_depth: texture_depth_2d;
+@group(1) @binding(9) var probe_depth: depth_texture;
 // The scene's normals turned toward the camera; a 1x1 zero stand-in without them.
 @group(1) @binding(10) var scene_normal: texture_2d<f32>;
 
@@ -65,7 +65,7 @@ fn seen_from_water(color: vec4<f32>, uv: vec2<f32>, r: vec3<f32>) -> vec4<f32> {
     let texel = scene_texel(uv);
     let size = vec2<f32>(textureDimensions(scene_depth));
     let centre = ndc_from_uv((vec2<f32>(texel) + 0.5) / size);
-    let world = camera.inv_view_proj * vec4<f32>(centre, textureLoad(scene_depth, texel, 0), 1.0);
+    let world = camera.inv_view_proj * vec4<f32>(centre, load_depth(scene_depth, texel), 1.0);
     let to_camera = normalize(camera.eye.xyz - world.xyz / world.w);
     // Turned toward the camera; the water point sees the same side unless the back-face test
     // is off.
@@ -82,7 +82,7 @@ fn seen_from_water(color: vec4<f32>, uv: vec2<f32>, r: vec3<f32>) -> vec4<f32> {
 fn scene_distance(texel: vec2<i32>) -> f32 {
     let size = vec2<f32>(textureDimensions(scene_depth));
     let uv = (vec2<f32>(texel) + 0.5) / size;
-    return -view_z_from_depth(camera.inv_proj, uv, textureLoad(scene_depth, texel, 0));
+    return -view_z_from_depth(camera.inv_proj, uv, load_depth(scene_depth, texel));
 }
 
 // Whether the camera sees the point `x` from the side the reflected ray `r` meets it: then
@@ -171,7 +171,7 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     let weight = select(water.reflectivity, schlick(water.fresnel.y, dot(n, v)), water.fresnel.x > 0.5);
     out.color = diffuse + specular + weight * reflected;
     let clip = camera.view_proj * vec4<f32>(world, 1.0);
-    out.aux.x = select(0.0, 1.0, textureLoad(scene_depth, texel, 0) >= clip.z / clip.w);
+    out.aux.x = select(0.0, 1.0, load_depth(scene_depth, texel) >= clip.z / clip.w);
     out.aux.w = 1.0;
     return out;
 }

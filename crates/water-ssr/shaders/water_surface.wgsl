@@ -9,7 +9,7 @@
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> water: Water;
-@group(0) @binding(2) var clip_depth: texture_depth_2d;
+@group(0) @binding(2) var clip_depth: depth_texture;
 @group(0) @binding(3) var<uniform> mesh: Mesh;
 
 struct VertexOutput {
@@ -42,7 +42,7 @@ struct SurfaceOutput {
 fn fs_main(in: VertexOutput) -> SurfaceOutput {
     // Clamped so that a 1x1 far-depth texture means "no clipping".
     let last = vec2<i32>(textureDimensions(clip_depth)) - 1;
-    if in.clip.z > textureLoad(clip_depth, min(vec2<i32>(in.clip.xy), last), 0) {
+    if in.clip.z > load_depth(clip_depth, min(vec2<i32>(in.clip.xy), last)) {
         discard;
     }
     return SurfaceOutput(vec4<f32>(in.world, 1.0), vec4<f32>(gerstner_normal(in.rest), 0.0));

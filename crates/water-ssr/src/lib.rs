@@ -71,7 +71,7 @@ pub mod uniforms;
 pub mod waves;
 
 pub use camera::Camera;
-pub use context::GpuContext;
+pub use context::{Capabilities, GpuContext, LimitsRequest};
 pub use error::{ContextError, ReadbackError, RendererError, SettingsError, SizeError};
 pub use offscreen::{Offscreen, OFFSCREEN_FORMAT};
 pub use renderer::{FrameInput, FramePass, Renderer, RendererConfig, PASS_NAMES};

@@ -132,10 +132,12 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// Validates `scene` and `ssr`, creates the passes and the targets.
+    /// Validates `scene` and `ssr` (a method the device cannot run is refused:
+    /// [`crate::Capabilities::check_method`]), creates the passes and the targets.
     pub fn new(ctx: &GpuContext, config: RendererConfig, scene: Scene, ssr: SsrSettings) -> Result<Self, RendererError> {
         scene.validate()?;
         ssr.validate()?;
+        ctx.capabilities().check_method(ssr.method)?;
         if scene.boat.indices.is_empty() {
             return Err(RendererError::EmptyMesh);
         }
@@ -179,9 +181,11 @@ impl Renderer {
         &self.ssr
     }
 
-    /// Replaces the SSR settings after validating them.
+    /// Replaces the SSR settings after validating them; a method the device cannot run (Hi-Z
+    /// without compute: [`crate::Capabilities::check_method`]) is refused.
     pub fn set_ssr(&mut self, ssr: SsrSettings) -> Result<(), SettingsError> {
         ssr.validate()?;
+        crate::context::Capabilities::of(&self.device).check_method(ssr.method)?;
         if (ssr.fallback, ssr.planar.scale, ssr.planar.margin) != (self.ssr.fallback, self.ssr.planar.scale, self.ssr.planar.margin) {
             self.probe_targets = ProbeTargets::new(&self.device, self.config.size, &ssr);
             self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.boat, &self.probe_targets);

@@ -2,6 +2,7 @@
 //! shared files it needs, after the constants that Rust and WGSL share ([`constants`]),
 //! which are generated from the Rust values so that they are written once.
 
+use crate::context::Capabilities;
 use crate::passes::ssr::pyramid::MAX_PYRAMID_LEVELS;
 use crate::settings::{TraceMethod, MAX_WAVES};
 use crate::uniforms::ssr_flags;
@@ -88,6 +89,21 @@ fn module(parts: &[&str]) -> String {
     out
 }
 
+/// WGSL of `depth_texture`, the type of the depth textures a module reads, and
+/// `load_depth(t, texel)`, their NDC depth at a texel: a `texture_depth_2d`, or with
+/// `float_depth` (wgpu's GL backend, whose GLSL has no `textureLoad` of a depth texture;
+/// WebGL2) a `texture_2d<f32>` read through its red channel, bound with an unfilterable float
+/// sample type ([`Capabilities::float_depth`]).
+pub fn depth_reads(float_depth: bool) -> &'static str {
+    if float_depth {
+        "alias depth_texture = texture_2d<f32>;\n\
+         fn load_depth(t: depth_texture, texel: vec2<i32>) -> f32 { return textureLoad(t, texel, 0).x; }\n"
+    } else {
+        "alias depth_texture = texture_depth_2d;\n\
+         fn load_depth(t: depth_texture, texel: vec2<i32>) -> f32 { return textureLoad(t, texel, 0); }\n"
+    }
+}
+
 /// Complete module source of the boat pass; with `triangle_ids` (the device has
 /// `Features::PRIMITIVE_INDEX`) its scene pass writes each fragment's triangle.
 pub fn boat_module(triangle_ids: bool) -> String {
@@ -109,58 +125,138 @@ pub fn sky_module() -> String {
     module(&[COMMON, SKY])
 }
 
-/// Complete module source of the water surface pass.
-pub fn water_surface_module() -> String {
-    module(&[COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
+/// Complete module source of the water surface pass for a device of `caps`.
+pub fn water_surface_module(caps: &Capabilities) -> String {
+    module(&[depth_reads(caps.float_depth), COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
 }
 
-/// Complete module source of the water shading pass; without `probe` the planar fallback's
+/// Complete module source of the water shading pass for a device of `caps`; without `probe` the planar fallback's
 /// lookup is compiled out (under a uniform test alone it doubled the pass on llvmpipe).
-pub fn water_shade_module(probe: bool) -> String {
+pub fn water_shade_module(probe: bool, caps: &Capabilities) -> String {
     let compiled = format!("const PROBE_COMPILED: bool = {probe};\n");
-    module(&[&compiled, COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
+    module(&[&compiled, depth_reads(caps.float_depth), COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
+}
+
+/// A read-only array that a pass reads from a storage buffer: its WGSL name, element type,
+/// bind group and binding. The module builders declare it ([`read_only_arrays`]), so that a
+/// module for a device without storage buffers can leave the buffer out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StorageArray {
+    /// The WGSL variable's name.
+    pub name: &'static str,
+    /// The element type, e.g. `f32`.
+    pub element: &'static str,
+    /// `@group`.
+    pub group: u32,
+    /// `@binding`.
+    pub binding: u32,
+}
+
+/// WGSL declarations of `arrays`: with `storage`, read-only storage buffers; without (a
+/// device with no storage buffers: WebGL2), one-element private arrays of zeros, bound to
+/// nothing, so that the module binds no storage buffer while the code that reads them stays
+/// one source. That code must then never run: without storage buffers the renderer offers
+/// no Hi-Z (which alone reads the pyramid) and binds no triangle ids (the exact test reads
+/// the mesh only for a triangle id other than 0).
+pub fn read_only_arrays(arrays: &[StorageArray], storage: bool) -> String {
+    let mut out = String::new();
+    for a in arrays {
+        if storage {
+            out += &format!("@group({}) @binding({}) var<storage, read> {}: array<{}>;\n", a.group, a.binding, a.name, a.element);
+        } else {
+            out += &format!("var<private> {}: array<{}, 1>;\n", a.name, a.element);
+        }
+    }
+    out
 }
 
 /// Complete module source of the trace pass for `method`: every method's file, and the
-/// constant `TRACE_METHOD` that picks one (`ssr/dispatch.wgsl`).
-pub fn ssr_trace_module(method: TraceMethod) -> String {
+/// constant `TRACE_METHOD` that picks one (`ssr/dispatch.wgsl`), for a device of `caps`.
+/// Without [`Capabilities::compute`] (WebGL2) it binds no storage buffer
+/// ([`read_only_arrays`]); only the linear march and the DDA can then run.
+pub fn ssr_trace_module(method: TraceMethod, caps: &Capabilities) -> String {
     let pick = format!("const TRACE_METHOD: u32 = {}u;\n", method.code());
-    module(&[&pick, COMMON, FULLSCREEN, SSR_PYRAMID_LAYOUT, SSR_COMMON, SSR_EXACT, SSR_LINEAR, SSR_DDA, SSR_HIZ, SSR_DISPATCH, SSR_TRACE])
+    let arrays = read_only_arrays(&crate::passes::ssr::STORAGE_ARRAYS, caps.compute);
+    module(&[
+        &pick,
+        &arrays,
+        depth_reads(caps.float_depth),
+        COMMON,
+        FULLSCREEN,
+        SSR_PYRAMID_LAYOUT,
+        SSR_COMMON,
+        SSR_EXACT,
+        SSR_LINEAR,
+        SSR_DDA,
+        SSR_HIZ,
+        SSR_DISPATCH,
+        SSR_TRACE,
+    ])
 }
 
 /// Complete module source of the half-resolution upsample pass for `method`: the trace
 /// module and the upsample, which traces again where the half-resolution samples disagree.
-pub fn ssr_upsample_module(method: TraceMethod) -> String {
-    ssr_trace_module(method) + SSR_UPSAMPLE
+pub fn ssr_upsample_module(method: TraceMethod, caps: &Capabilities) -> String {
+    ssr_trace_module(method, caps) + SSR_UPSAMPLE
 }
 
-/// Complete module source of the depth pyramid pass.
-pub fn pyramid_module() -> String {
-    module(&[SSR_PYRAMID_LAYOUT, SSR_PYRAMID])
+/// Complete module source of the depth pyramid pass for a device of `caps` (with compute).
+pub fn pyramid_module(caps: &Capabilities) -> String {
+    module(&[depth_reads(caps.float_depth), SSR_PYRAMID_LAYOUT, SSR_PYRAMID])
 }
 
-/// Complete module source of the debug-view pass.
-pub fn debug_view_module() -> String {
+/// Complete module source of the debug-view pass for a device of `caps`; without
+/// [`Capabilities::compute`] (WebGL2) it binds no pyramid, and its pyramid view reads zeros
+/// ([`read_only_arrays`]).
+pub fn debug_view_module(caps: &Capabilities) -> String {
     let views = crate::passes::debug_view::DebugView::wgsl_constants();
-    module(&[&views, COMMON, SSR_PYRAMID_LAYOUT, DEBUG_VIEW])
+    let arrays = read_only_arrays(&[crate::passes::debug_view::PYRAMID_ARRAY], caps.compute);
+    module(&[&views, &arrays, depth_reads(caps.float_depth), COMMON, SSR_PYRAMID_LAYOUT, DEBUG_VIEW])
 }
 
-/// Every complete module, with its name, for validation.
+/// Every complete module, with its name, for validation: a full device's, then the
+/// `float_depth` variants (wgpu's GL backend), then WebGL2's ([`no_compute_modules`]).
 pub fn all_modules() -> Vec<(String, String)> {
+    let full = Capabilities::FULL;
+    let gl = Capabilities { float_depth: true, ..full };
     let mut all = vec![
         ("boat".to_owned(), boat_module(false)),
         ("boat_triangle_ids".to_owned(), boat_module(true)),
         ("planar_probe".to_owned(), planar_probe_module()),
         ("sky".to_owned(), sky_module()),
-        ("water_surface".to_owned(), water_surface_module()),
-        ("water_shade".to_owned(), water_shade_module(false)),
-        ("water_shade_probe".to_owned(), water_shade_module(true)),
-        ("pyramid".to_owned(), pyramid_module()),
-        ("debug_view".to_owned(), debug_view_module()),
     ];
-    for m in TraceMethod::ALL {
-        all.push((format!("ssr_trace_{}", m.name()), ssr_trace_module(m)));
-        all.push((format!("ssr_upsample_{}", m.name()), ssr_upsample_module(m)));
+    for (suffix, caps) in [("", &full), ("_float_depth", &gl)] {
+        all.push((format!("water_surface{suffix}"), water_surface_module(caps)));
+        all.push((format!("water_shade{suffix}"), water_shade_module(false, caps)));
+        all.push((format!("water_shade_probe{suffix}"), water_shade_module(true, caps)));
+        all.push((format!("pyramid{suffix}"), pyramid_module(caps)));
+        all.push((format!("debug_view{suffix}"), debug_view_module(caps)));
+        for m in TraceMethod::ALL {
+            all.push((format!("ssr_trace_{}{suffix}", m.name()), ssr_trace_module(m, caps)));
+            all.push((format!("ssr_upsample_{}{suffix}", m.name()), ssr_upsample_module(m, caps)));
+        }
+    }
+    all.extend(no_compute_modules().into_iter().map(|(name, source)| (format!("{name}_webgl2"), source)));
+    all
+}
+
+/// The modules a device without compute shaders or storage buffers builds
+/// ([`Capabilities::WEBGL2`]), with their names: no pyramid, no triangle ids, no Hi-Z, no
+/// storage buffers, depth read as float.
+pub fn no_compute_modules() -> Vec<(String, String)> {
+    let caps = Capabilities::WEBGL2;
+    let mut all = vec![
+        ("boat".to_owned(), boat_module(false)),
+        ("planar_probe".to_owned(), planar_probe_module()),
+        ("sky".to_owned(), sky_module()),
+        ("water_surface".to_owned(), water_surface_module(&caps)),
+        ("water_shade".to_owned(), water_shade_module(false, &caps)),
+        ("water_shade_probe".to_owned(), water_shade_module(true, &caps)),
+        ("debug_view".to_owned(), debug_view_module(&caps)),
+    ];
+    for m in caps.methods() {
+        all.push((format!("ssr_trace_{}", m.name()), ssr_trace_module(m, &caps)));
+        all.push((format!("ssr_upsample_{}", m.name()), ssr_upsample_module(m, &caps)));
     }
     all
 }

@@ -59,7 +59,7 @@ fn pyramid_matches_a_cpu_min_reduction_at_an_odd_size() {
     let boat = depth.data.iter().filter(|&&d| d < 1.0).count();
     assert!(boat > 500, "the boat must cover enough of the depth for a meaningful test: {boat} px");
 
-    let pyramid = &renderer.water_targets().ssr.pyramid;
+    let pyramid = renderer.water_targets().ssr.pyramid.as_ref().expect("Vulkan has compute: the pyramid is built");
     assert_eq!(pyramid.levels(), level_count(SIZE));
     assert_eq!(pyramid.levels(), 9, "317x179 halves down to 1x1 in 9 levels");
     let mut expected = depth.clone();
@@ -124,7 +124,7 @@ fn hiz_skips_every_ray_when_nothing_is_drawn() {
     let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
     let target = Offscreen::new(&ctx.device, size).unwrap();
     target.render(&ctx, &mut renderer, &FrameInput { camera, time: 0.0 }).unwrap();
-    let bounds = renderer.water_targets().ssr.pyramid.read_bounds(&ctx.device, &ctx.queue).unwrap();
+    let bounds = renderer.water_targets().ssr.pyramid.as_ref().expect("Vulkan has compute").read_bounds(&ctx.device, &ctx.queue).unwrap();
     assert!(bounds[0] > bounds[2] && bounds[1] > bounds[3], "empty bounds: {bounds:?}");
     common::assert_clean(&ctx);
 }

@@ -31,11 +31,11 @@ struct Ssr {
 @group(0) @binding(1) var<uniform> ssr: Ssr;
 @group(0) @binding(2) var<uniform> pyramid_layout: PyramidLayout;
 
-@group(1) @binding(0) var scene_depth: texture_depth_2d;
+@group(1) @binding(0) var scene_depth: depth_texture;
 // World-space normal facing the camera (xyz), 0 where nothing was drawn.
 @group(1) @binding(1) var scene_normal: texture_2d<f32>;
-// Min-depth pyramid of `scene_depth`, level 0 at full size (see pyramid_layout.wgsl).
-@group(1) @binding(2) var<storage, read> pyramid: array<f32>;
+// `pyramid: array<f32>` (group 1): min-depth pyramid of `scene_depth`, level 0 at full size
+// (see pyramid_layout.wgsl); declared by the module builder (shaders.rs, read_only_arrays).
 // World position of the water (xyz), w = 1 where water was drawn.
 @group(1) @binding(3) var surface_position: texture_2d<f32>;
 // World-space analytic normal of the water.

@@ -52,7 +52,7 @@ fn dda_sample(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> u32 {
     let ray_far = max(a, b);
     (*hit).fetches += 1u;
     (*hit).uv = uv;
-    let d = textureLoad(scene_depth, texel_at(uv), 0);
+    let d = load_depth(scene_depth, texel_at(uv));
     let surface = eye_depth(uv, d);
     if ray_far < surface {
         return DDA_FRONT;

@@ -13,11 +13,11 @@
 
 @group(0) @binding(3) var<uniform> triangles_model: mat4x4<f32>;
 @group(1) @binding(5) var scene_triangle: texture_2d<u32>;
-// Vertices in `Vertex` layout (position first), object space, and three indices a triangle.
-@group(1) @binding(6) var<storage, read> triangle_vertices: array<f32>;
-@group(1) @binding(7) var<storage, read> triangle_indices: array<u32>;
-// Per triangle, the triangle across each edge (opposite each vertex): Mesh::triangle_neighbours.
-@group(1) @binding(8) var<storage, read> triangle_neighbours: array<u32>;
+// Declared by the module builder (shaders.rs, read_only_arrays), in group 1:
+// `triangle_vertices: array<f32>`: vertices in `Vertex` layout (position first), object space;
+// `triangle_indices: array<u32>`: three indices a triangle;
+// `triangle_neighbours: array<u32>`: per triangle, the triangle across each edge (opposite
+// each vertex): Mesh::triangle_neighbours.
 
 // Candidates the exact test may refuse along one ray before the trace gives up on it.
 const MAX_REFUSALS: u32 = 4u;

@@ -16,7 +16,7 @@ fn linear_scene_z(uv: vec2<f32>) -> f32 {
     if has_flag(SSR_REJECT_OFFSCREEN) && !inside_unit_square(uv) {
         return -3.4e38;
     }
-    return view_z_from_depth(camera.inv_proj, uv, textureLoad(scene_depth, texel_at(uv), 0));
+    return view_z_from_depth(camera.inv_proj, uv, load_depth(scene_depth, texel_at(uv)));
 }
 
 fn linear_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {

@@ -11,7 +11,7 @@
 // BOUNDS_LEVEL nearer than the far plane, so that Hi-Z can skip a ray whose screen path
 // misses everything drawn. Needs ssr/pyramid_layout.wgsl.
 
-@group(0) @binding(0) var depth_in: texture_depth_2d;
+@group(0) @binding(0) var depth_in: depth_texture;
 @group(0) @binding(1) var<storage, read_write> pyramid: array<f32>;
 @group(0) @binding(2) var<uniform> pyramid_layout: PyramidLayout;
 // The level this dispatch writes.
@@ -27,7 +27,7 @@ fn copy_level0(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= level.y || id.y >= level.z {
         return;
     }
-    pyramid[texel_index(level, id.x, id.y)] = textureLoad(depth_in, id.xy, 0);
+    pyramid[texel_index(level, id.x, id.y)] = load_depth(depth_in, vec2<i32>(id.xy));
 }
 
 // The texels [first, last] of a finer axis of `n` texels that overlap texel `x` of a

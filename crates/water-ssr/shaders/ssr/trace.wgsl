@@ -18,7 +18,7 @@ fn confidence(hit: Hit, dir_view: vec3<f32>, ray_world: vec3<f32>) -> f32 {
         return 0.0;
     }
     let texel = texel_at(uv);
-    if has_flag(SSR_REJECT_BACKGROUND) && textureLoad(scene_depth, texel, 0) >= 1.0 {
+    if has_flag(SSR_REJECT_BACKGROUND) && load_depth(scene_depth, texel) >= 1.0 {
         return 0.0;
     }
     if has_flag(SSR_REJECT_BACKFACES) && dot(textureLoad(scene_normal, texel, 0).xyz, ray_world) > BACKFACE_TOLERANCE {
@@ -50,7 +50,7 @@ fn visible_water(texel: vec2<i32>) -> vec4<f32> {
         return vec4<f32>(0.0);
     }
     let clip = camera.view_proj * vec4<f32>(surface.xyz, 1.0);
-    return select(vec4<f32>(0.0), surface, clip.z / clip.w <= textureLoad(scene_depth, texel, 0));
+    return select(vec4<f32>(0.0), surface, clip.z / clip.w <= load_depth(scene_depth, texel));
 }
 
 // What the trace writes for one texel of its target.

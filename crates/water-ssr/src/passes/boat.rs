@@ -166,6 +166,15 @@ pub struct BoatPass {
     textures: BoatTextures,
 }
 
+/// The boat mesh's extra usage: the trace's storage buffers, where the device has them.
+fn storage_usage(capabilities: crate::context::Capabilities) -> wgpu::BufferUsages {
+    if capabilities.compute {
+        wgpu::BufferUsages::STORAGE
+    } else {
+        wgpu::BufferUsages::empty()
+    }
+}
+
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2];
 
@@ -174,7 +183,9 @@ impl BoatPass {
     /// the boat's textures (uploaded through `queue`).
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, mesh: &Mesh, clip: &Mesh, output_format: wgpu::TextureFormat) -> Self {
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
-        let triangle_ids = device.features().contains(wgpu::Features::PRIMITIVE_INDEX);
+        // Triangle ids serve only the exact test, which reads the mesh from storage buffers.
+        let capabilities = crate::context::Capabilities::of(device);
+        let triangle_ids = capabilities.exact_hits();
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("BoatPass::bind_group_layout"),
             entries: &[uniform_entry(0, stages), uniform_entry(1, stages), uniform_entry(2, stages)],
@@ -251,7 +262,7 @@ impl BoatPass {
             ),
             overlay_pipeline: pipeline("BoatPass::overlay_pipeline", &[opaque(output_format)], "fs_main"),
             clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
-            mesh: GpuMesh::new(device, mesh, "BoatPass::mesh", wgpu::BufferUsages::STORAGE),
+            mesh: GpuMesh::new(device, mesh, "BoatPass::mesh", storage_usage(capabilities)),
             clip: GpuMesh::new(device, clip, "BoatPass::clip", wgpu::BufferUsages::empty()),
             textures: BoatTextures::new(device, queue, &texture_layout, &mesh.textures),
             camera,
@@ -300,7 +311,7 @@ impl BoatPass {
 
     /// What the trace's exact hit test reads of the boat: its vertex, index and neighbour
     /// buffers and the uniform whose first 64 bytes are the object-to-world matrix; `None`
-    /// without a mesh.
+    /// without a mesh, or on a device without storage buffers (WebGL2).
     pub fn triangles(&self) -> Option<TriangleBuffers<'_>> {
         let mesh = self.mesh.as_ref()?;
         Some(TriangleBuffers {

@@ -176,6 +176,11 @@ pub struct DebugViewBindings {
     group: wgpu::BindGroup,
 }
 
+/// The pyramid the pyramid view reads: a storage buffer, absent on a device without storage
+/// buffers (WebGL2), where that view reads zeros ([`crate::shaders::read_only_arrays`]).
+pub const PYRAMID_ARRAY: crate::shaders::StorageArray =
+    crate::shaders::StorageArray { name: "pyramid", element: "f32", group: 0, binding: 10 };
+
 /// Draws a [`DebugView`] of a renderer's output into a caller's render pass.
 pub struct DebugViewPass {
     layout: wgpu::BindGroupLayout,
@@ -187,37 +192,32 @@ pub struct DebugViewPass {
 impl DebugViewPass {
     /// The pipeline for render passes whose colour attachment has `output_format`.
     pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
+        let caps = crate::context::Capabilities::of(device);
         let float = wgpu::TextureSampleType::Float { filterable: true };
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let d2 = wgpu::TextureViewDimension::D2;
+        let mut entries = vec![
+            uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
+            texture_entry(1, float, d2),
+            texture_entry(2, float, d2),
+            texture_entry(3, float, d2),
+            texture_entry(4, caps.depth_sample_type(), d2),
+            sampler_entry(5),
+            texture_entry(6, caps.depth_sample_type(), d2),
+            texture_entry(7, unfilterable, d2),
+            texture_entry(8, unfilterable, d2),
+            texture_entry(9, unfilterable, d2),
+            uniform_entry(11, wgpu::ShaderStages::FRAGMENT),
+            texture_entry(12, float, d2),
+        ];
+        if caps.compute {
+            entries.push(super::ssr::pyramid::storage_buffer_entry(PYRAMID_ARRAY.binding, wgpu::ShaderStages::FRAGMENT, true));
+        }
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("DebugViewPass::bind_group_layout"),
-            entries: &[
-                uniform_entry(0, wgpu::ShaderStages::FRAGMENT),
-                texture_entry(1, float, d2),
-                texture_entry(2, float, d2),
-                texture_entry(3, float, d2),
-                texture_entry(4, wgpu::TextureSampleType::Depth, d2),
-                sampler_entry(5),
-                texture_entry(6, wgpu::TextureSampleType::Depth, d2),
-                texture_entry(7, unfilterable, d2),
-                texture_entry(8, unfilterable, d2),
-                texture_entry(9, unfilterable, d2),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 10,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                uniform_entry(11, wgpu::ShaderStages::FRAGMENT),
-                texture_entry(12, float, d2),
-            ],
+            entries: &entries,
         });
-        let pipeline = pipeline(device, &layout, output_format);
+        let pipeline = pipeline(device, &layout, output_format, &caps);
         // Zero: "no water here" where the debug targets are absent.
         let blank = super::texel_view(device, "DebugViewPass::blank", DEBUG_FORMAT, wgpu::TextureUsages::empty());
         Self { layout, pipeline, sampler: linear_sampler(device, "DebugViewPass::sampler"), blank }
@@ -233,24 +233,27 @@ impl DebugViewPass {
             None => (&self.blank, &self.blank),
         };
         let view = wgpu::BindingResource::TextureView;
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: view(final_color) },
+            wgpu::BindGroupEntry { binding: 2, resource: view(reflection) },
+            wgpu::BindGroupEntry { binding: 3, resource: view(aux) },
+            wgpu::BindGroupEntry { binding: 4, resource: view(&targets.output_depth.view) },
+            wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+            wgpu::BindGroupEntry { binding: 6, resource: view(&targets.scene_depth.view) },
+            wgpu::BindGroupEntry { binding: 7, resource: view(&targets.scene_normal.view) },
+            wgpu::BindGroupEntry { binding: 8, resource: view(&water.surface_position.view) },
+            wgpu::BindGroupEntry { binding: 9, resource: view(&water.surface_normal.view) },
+            wgpu::BindGroupEntry { binding: 11, resource: water.ssr.pyramid_layout.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 12, resource: view(&renderer.probe_targets().color.view) },
+        ];
+        if let Some(pyramid) = &water.ssr.pyramid {
+            entries.push(wgpu::BindGroupEntry { binding: PYRAMID_ARRAY.binding, resource: pyramid.buffer.as_entire_binding() });
+        }
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("DebugViewPass::bind_group"),
             layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: view(final_color) },
-                wgpu::BindGroupEntry { binding: 2, resource: view(reflection) },
-                wgpu::BindGroupEntry { binding: 3, resource: view(aux) },
-                wgpu::BindGroupEntry { binding: 4, resource: view(&targets.output_depth.view) },
-                wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&self.sampler) },
-                wgpu::BindGroupEntry { binding: 6, resource: view(&targets.scene_depth.view) },
-                wgpu::BindGroupEntry { binding: 7, resource: view(&targets.scene_normal.view) },
-                wgpu::BindGroupEntry { binding: 8, resource: view(&water.surface_position.view) },
-                wgpu::BindGroupEntry { binding: 9, resource: view(&water.surface_normal.view) },
-                wgpu::BindGroupEntry { binding: 10, resource: water.ssr.pyramid.buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 11, resource: water.ssr.pyramid.layout_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 12, resource: view(&renderer.probe_targets().color.view) },
-            ],
+            entries: &entries,
         });
         DebugViewBindings { uniform, group }
     }
@@ -282,10 +285,15 @@ impl DebugViewPass {
     }
 }
 
-fn pipeline(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+fn pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    format: wgpu::TextureFormat,
+    caps: &crate::context::Capabilities,
+) -> wgpu::RenderPipeline {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("DebugViewPass::shader"),
-        source: wgpu::ShaderSource::Wgsl(crate::shaders::debug_view_module().into()),
+        source: wgpu::ShaderSource::Wgsl(crate::shaders::debug_view_module(caps).into()),
     });
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("DebugViewPass::pipeline_layout"),

@@ -5,13 +5,16 @@
 
 pub mod pyramid;
 
-use pyramid::{DepthPyramid, DepthPyramidPass};
+use pyramid::{DepthPyramid, DepthPyramidPass, PyramidLayoutUniform};
+use wgpu::util::DeviceExt;
 
+use crate::context::Capabilities;
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, texel_view, texture_entry_for,
     uniform_buffer, uniform_entry, Coverage,
 };
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
+use crate::shaders::StorageArray;
 use crate::targets::{Target, DEPTH_FORMAT};
 use crate::uniforms::{CameraUniform, SsrUniform};
 
@@ -24,6 +27,16 @@ pub const FETCH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// (w, 0 where no water was traced), which the upsample compares against.
 pub const GUIDE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
+/// The trace's storage buffers (group 1): the depth pyramid and the exact test's mesh. On a
+/// device without storage buffers (WebGL2) the layout has none of them and the modules
+/// declare them as placeholders ([`crate::shaders::read_only_arrays`]).
+pub const STORAGE_ARRAYS: [StorageArray; 4] = [
+    StorageArray { name: "pyramid", element: "f32", group: 1, binding: 2 },
+    StorageArray { name: "triangle_vertices", element: "f32", group: 1, binding: 6 },
+    StorageArray { name: "triangle_indices", element: "u32", group: 1, binding: 7 },
+    StorageArray { name: "triangle_neighbours", element: "u32", group: 1, binding: 8 },
+];
+
 /// What the trace reads; all views have the output's size.
 pub struct SsrInputs<'a> {
     /// The scene's depth (`Depth32Float`, standard depth), without the water.
@@ -35,7 +48,8 @@ pub struct SsrInputs<'a> {
     pub surface_position: &'a wgpu::TextureView,
     /// The water's world-space normal (xyz); any float format.
     pub surface_normal: &'a wgpu::TextureView,
-    /// The scene's triangles; `None` turns the exact hit test off.
+    /// The scene's triangles; `None` turns the exact hit test off, as does a device without
+    /// storage buffers (their ids are then not bound).
     pub triangles: Option<SceneTriangles<'a>>,
 }
 
@@ -71,8 +85,11 @@ pub struct SsrTargets {
     /// Per pixel: fetches made ([`FETCH_FORMAT`]); at half resolution, a quarter of the
     /// fetches of the ray that served the pixel.
     pub fetches: Target,
-    /// The scene depth's min pyramid.
-    pub pyramid: DepthPyramid,
+    /// The scene depth's min pyramid; `None` on a device without compute (WebGL2), where
+    /// Hi-Z, which alone reads it, is not offered.
+    pub pyramid: Option<DepthPyramid>,
+    /// Where the pyramid's levels lie ([`PyramidLayoutUniform`]), bound even without one.
+    pub(crate) pyramid_layout: wgpu::Buffer,
     /// The half-resolution trace's outputs.
     pub half: HalfTargets,
     /// Depth 0 where the upsample found no blend of the half-resolution samples right, 1
@@ -128,17 +145,22 @@ impl MethodPipelines {
     }
 }
 
-/// The trace pipelines of every tracing method, named.
+/// The trace pipelines of every tracing method, named; Hi-Z's only with compute.
 struct TracePipelines {
     linear: MethodPipelines,
     dda: MethodPipelines,
-    hiz: MethodPipelines,
+    hiz: Option<MethodPipelines>,
 }
 
 impl TracePipelines {
-    /// Every method's pipelines: the traces over `trace_layout`, the upsamples over
-    /// `upsample_layout`.
-    fn new(device: &wgpu::Device, trace_layout: &wgpu::PipelineLayout, upsample_layout: &wgpu::PipelineLayout) -> Self {
+    /// Every method's pipelines that `capabilities` can run: the traces over `trace_layout`,
+    /// the upsamples over `upsample_layout`.
+    fn new(
+        device: &wgpu::Device,
+        capabilities: Capabilities,
+        trace_layout: &wgpu::PipelineLayout,
+        upsample_layout: &wgpu::PipelineLayout,
+    ) -> Self {
         let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
         let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
         let shader = |label: String, source: String| {
@@ -146,8 +168,8 @@ impl TracePipelines {
                 .create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&label), source: wgpu::ShaderSource::Wgsl(source.into()) })
         };
         let method = |method: TraceMethod| {
-            let trace = shader(format!("SsrPass::shader_{method}"), crate::shaders::ssr_trace_module(method));
-            let upsample = shader(format!("SsrPass::upsample_shader_{method}"), crate::shaders::ssr_upsample_module(method));
+            let trace = shader(format!("SsrPass::shader_{method}"), crate::shaders::ssr_trace_module(method, &capabilities));
+            let upsample = shader(format!("SsrPass::upsample_shader_{method}"), crate::shaders::ssr_upsample_module(method, &capabilities));
             let label = |name: &str| format!("SsrPass::pipeline_{method}_{name}");
             MethodPipelines {
                 full: fullscreen_pipeline(device, &label("full"), trace_layout, &trace, "fs_trace_full", &full_targets, Coverage::Depth),
@@ -174,14 +196,19 @@ impl TracePipelines {
                 ),
             }
         };
-        Self { linear: method(TraceMethod::Linear), dda: method(TraceMethod::Dda), hiz: method(TraceMethod::HiZ) }
+        Self {
+            linear: method(TraceMethod::Linear),
+            dda: method(TraceMethod::Dda),
+            hiz: capabilities.check_method(TraceMethod::HiZ).is_ok().then(|| method(TraceMethod::HiZ)),
+        }
     }
 
-    fn get(&self, method: TraceMethod) -> &MethodPipelines {
+    /// `None` for a method the device cannot run.
+    fn get(&self, method: TraceMethod) -> Option<&MethodPipelines> {
         match method {
-            TraceMethod::Linear => &self.linear,
-            TraceMethod::Dda => &self.dda,
-            TraceMethod::HiZ => &self.hiz,
+            TraceMethod::Linear => Some(&self.linear),
+            TraceMethod::Dda => Some(&self.dda),
+            TraceMethod::HiZ => self.hiz.as_ref(),
         }
     }
 }
@@ -194,7 +221,8 @@ pub struct SsrPass {
     input_layout: wgpu::BindGroupLayout,
     pipelines: TracePipelines,
     upsample_layout: wgpu::BindGroupLayout,
-    pyramid: DepthPyramidPass,
+    /// `None` without compute.
+    pyramid: Option<DepthPyramidPass>,
     no_normal: wgpu::TextureView,
     no_triangles: NoTriangles,
     method: TraceMethod,
@@ -209,8 +237,10 @@ impl SsrPass {
         &self.no_normal
     }
 
-    /// Builds the pyramid and trace pipelines.
+    /// Builds the pyramid and trace pipelines; without compute and storage buffers (WebGL2,
+    /// [`Capabilities::compute`]) no pyramid and no Hi-Z, and layouts without storage buffers.
     pub fn new(device: &wgpu::Device) -> Self {
+        let capabilities = Capabilities::of(device);
         let fragment = wgpu::ShaderStages::FRAGMENT;
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("SsrPass::uniform_layout"),
@@ -220,20 +250,18 @@ impl SsrPass {
         let settings = uniform_buffer::<SsrUniform>(device, "SsrPass::settings");
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let d2 = wgpu::TextureViewDimension::D2;
-        let input_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("SsrPass::input_layout"),
-            entries: &[
-                texture_entry_for(fragment, 0, wgpu::TextureSampleType::Depth, d2),
-                texture_entry_for(fragment, 1, unfilterable, d2),
-                pyramid::storage_buffer_entry(2, fragment, true),
-                texture_entry_for(fragment, 3, unfilterable, d2),
-                texture_entry_for(fragment, 4, unfilterable, d2),
-                texture_entry_for(fragment, 5, wgpu::TextureSampleType::Uint, d2),
-                pyramid::storage_buffer_entry(6, fragment, true),
-                pyramid::storage_buffer_entry(7, fragment, true),
-                pyramid::storage_buffer_entry(8, fragment, true),
-            ],
-        });
+        let mut inputs = vec![
+            texture_entry_for(fragment, 0, capabilities.depth_sample_type(), d2),
+            texture_entry_for(fragment, 1, unfilterable, d2),
+            texture_entry_for(fragment, 3, unfilterable, d2),
+            texture_entry_for(fragment, 4, unfilterable, d2),
+            texture_entry_for(fragment, 5, wgpu::TextureSampleType::Uint, d2),
+        ];
+        if capabilities.compute {
+            inputs.extend(STORAGE_ARRAYS.iter().map(|a| pyramid::storage_buffer_entry(a.binding, fragment, true)));
+        }
+        let input_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("SsrPass::input_layout"), entries: &inputs });
         let layout = |label: &str, groups: &[&wgpu::BindGroupLayout]| {
             let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -252,7 +280,7 @@ impl SsrPass {
         });
         let trace_layout = layout("SsrPass::trace_layout", &[&uniform_layout, &input_layout]);
         let upsample_pipeline_layout = layout("SsrPass::upsample_pipeline_layout", &[&uniform_layout, &input_layout, &upsample_layout]);
-        let pipelines = TracePipelines::new(device, &trace_layout, &upsample_pipeline_layout);
+        let pipelines = TracePipelines::new(device, capabilities, &trace_layout, &upsample_pipeline_layout);
         Self {
             camera,
             settings,
@@ -260,10 +288,10 @@ impl SsrPass {
             input_layout,
             pipelines,
             upsample_layout,
-            pyramid: DepthPyramidPass::new(device),
+            pyramid: capabilities.compute.then(|| DepthPyramidPass::new(device)),
             // A zero normal: the back-face test's dot product is then 0 and refuses nothing.
             no_normal: texel_view(device, "SsrPass::no_normal", wgpu::TextureFormat::Rgba16Float, wgpu::TextureUsages::empty()),
-            no_triangles: NoTriangles::new(device),
+            no_triangles: NoTriangles::new(device, capabilities.compute),
             method: TraceMethod::default(),
             resolution: TraceResolution::default(),
             enabled: true,
@@ -284,11 +312,22 @@ impl SsrPass {
         };
         let retrace_mask =
             Target::with_usage(device, "SsrTargets::retrace_mask", size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let pyramid = self.pyramid.pyramid(device, inputs.scene_depth, size).expect("sizes are checked against the device limits");
+        const CHECKED: &str = "sizes are checked against the device limits";
+        let pyramid = self.pyramid.as_ref().map(|p| p.pyramid(device, inputs.scene_depth, size).expect(CHECKED));
+        let pyramid_layout = match &pyramid {
+            Some(p) => p.layout_buffer.clone(),
+            None => device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("SsrTargets::pyramid_layout"),
+                contents: bytemuck::bytes_of(&PyramidLayoutUniform::new(size).expect(CHECKED)),
+                usage: wgpu::BufferUsages::UNIFORM,
+            }),
+        };
         let none = &self.no_triangles;
-        let (ids, vertices, indices, neighbours, model) = match &inputs.triangles {
-            Some(t) => (t.ids, t.buffers.vertices, t.buffers.indices, t.buffers.neighbours, t.buffers.model.clone()),
-            None => (&none.ids, &none.buffer, &none.buffer, &none.buffer, none.model.as_entire_buffer_binding()),
+        // Without storage buffers nothing can read the mesh: no ids, so the exact test never runs.
+        let triangles = inputs.triangles.as_ref().filter(|_| self.pyramid.is_some());
+        let (ids, model) = match triangles {
+            Some(t) => (t.ids, t.buffers.model.clone()),
+            None => (&none.ids, none.model.as_entire_buffer_binding()),
         };
         let uniform_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::uniform_group"),
@@ -296,25 +335,36 @@ impl SsrPass {
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: self.settings.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: pyramid.layout_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: pyramid_layout.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Buffer(model) },
             ],
         });
         let view = wgpu::BindingResource::TextureView;
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: view(inputs.scene_depth) },
+            wgpu::BindGroupEntry { binding: 1, resource: view(inputs.scene_normal.unwrap_or(&self.no_normal)) },
+            wgpu::BindGroupEntry { binding: 3, resource: view(inputs.surface_position) },
+            wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
+            wgpu::BindGroupEntry { binding: 5, resource: view(ids) },
+        ];
+        if let (Some(pyramid), Some(placeholder)) = (&pyramid, &none.buffer) {
+            let (vertices, indices, neighbours) = match triangles {
+                Some(t) => (t.buffers.vertices, t.buffers.indices, t.buffers.neighbours),
+                None => (placeholder, placeholder, placeholder),
+            };
+            // In STORAGE_ARRAYS's order.
+            let buffers = [&pyramid.buffer, vertices, indices, neighbours];
+            entries.extend(
+                STORAGE_ARRAYS
+                    .iter()
+                    .zip(buffers)
+                    .map(|(a, b)| wgpu::BindGroupEntry { binding: a.binding, resource: b.as_entire_binding() }),
+            );
+        }
         let input_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::input_group"),
             layout: &self.input_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.scene_depth) },
-                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.scene_normal.unwrap_or(&self.no_normal)) },
-                wgpu::BindGroupEntry { binding: 2, resource: pyramid.buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: view(inputs.surface_position) },
-                wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
-                wgpu::BindGroupEntry { binding: 5, resource: view(ids) },
-                wgpu::BindGroupEntry { binding: 6, resource: vertices.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 7, resource: indices.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 8, resource: neighbours.as_entire_binding() },
-            ],
+            entries: &entries,
         });
         let upsample_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("SsrTargets::upsample_group"),
@@ -325,14 +375,14 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 2, resource: view(&half.guide.view) },
             ],
         });
-        SsrTargets { hit, fetches, pyramid, half, retrace_mask, uniform_group, input_group, upsample_group }
+        SsrTargets { hit, fetches, pyramid, pyramid_layout, half, retrace_mask, uniform_group, input_group, upsample_group }
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
     /// caller).
     pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &CameraUniform, targets: &SsrTargets, settings: &SsrSettings) {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
-        let uniform = SsrUniform { pyramid_levels: targets.pyramid.levels(), ..SsrUniform::from(settings) };
+        let uniform = SsrUniform { pyramid_levels: targets.pyramid.as_ref().map_or(0, DepthPyramid::levels), ..SsrUniform::from(settings) };
         queue.write_buffer(&self.settings, 0, bytemuck::bytes_of(&uniform));
         self.method = settings.method;
         self.resolution = settings.resolution;
@@ -342,8 +392,10 @@ impl SsrPass {
     /// Records the pyramid (built only for Hi-Z, which alone reads it), the trace and, at half
     /// resolution, the upsample and the retrace. Passes that have nothing to do are recorded empty when they
     /// carry timestamps, so that every pass is always timed. With SSR off the trace still
-    /// clears its outputs, so shading sees misses. Full-resolution passes run only where
-    /// `water_depth` (the water surface pass's depth, of the targets' size) holds water.
+    /// clears its outputs, so shading sees misses; so does a method the device cannot run
+    /// (Hi-Z without compute, which [`crate::Renderer`] refuses). Full-resolution passes run
+    /// only where `water_depth` (the water surface pass's depth, of the targets' size) holds
+    /// water.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -351,15 +403,39 @@ impl SsrPass {
         water_depth: &wgpu::TextureView,
         timestamps: SsrTimestamps<'_>,
     ) {
-        if self.enabled && self.method == TraceMethod::HiZ {
-            self.pyramid.record(encoder, &targets.pyramid, timestamps.pyramid);
-        } else if let Some(timestamps) = timestamps.pyramid {
-            drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("SsrPass::no_pyramid"),
-                timestamp_writes: Some(timestamps),
-            }));
+        match (&self.pyramid, &targets.pyramid) {
+            (Some(pass), Some(pyramid)) if self.enabled && self.method == TraceMethod::HiZ => {
+                pass.record(encoder, pyramid, timestamps.pyramid);
+            }
+            (Some(_), _) => {
+                if let Some(timestamps) = timestamps.pyramid {
+                    drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some("SsrPass::no_pyramid"),
+                        timestamp_writes: Some(timestamps),
+                    }));
+                }
+            }
+            // No compute passes at all: an empty render pass carries the timestamps.
+            (None, _) => {
+                if let Some(t) = timestamps.pyramid {
+                    let timestamps = wgpu::RenderPassTimestampWrites {
+                        query_set: t.query_set,
+                        beginning_of_pass_write_index: t.beginning_of_pass_write_index,
+                        end_of_pass_write_index: t.end_of_pass_write_index,
+                    };
+                    fullscreen_pass(
+                        encoder,
+                        "SsrPass::no_pyramid",
+                        &[],
+                        Some(Depth::Test(&targets.retrace_mask.view)),
+                        None,
+                        Some(timestamps),
+                    );
+                }
+            }
         }
-        let half = self.resolution == TraceResolution::Half;
+        let pipelines = self.pipelines.get(self.method);
+        let half = self.resolution == TraceResolution::Half && pipelines.is_some();
         let clear = Some(wgpu::Color::TRANSPARENT);
         let (hit, fetches) = if half { (&targets.half.hit, &targets.half.fetches) } else { (&targets.hit, &targets.fetches) };
         let mut attachments = vec![color_attachment(&hit.view, clear), color_attachment(&fetches.view, clear)];
@@ -367,11 +443,10 @@ impl SsrPass {
             attachments.push(color_attachment(&targets.half.guide.view, clear));
         }
         let groups = [&targets.uniform_group, &targets.input_group];
-        let pipelines = self.pipelines.get(self.method);
-        let pipeline = pipelines.trace(self.resolution);
+        let draw = pipelines.map(|p| (p.trace(self.resolution), &groups[..]));
         let depth = if half { None } else { Some(Depth::Test(water_depth)) };
-        fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, Some((pipeline, &groups)), timestamps.trace);
-        if half {
+        fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, draw, timestamps.trace);
+        if let (true, Some(pipelines)) = (half, pipelines) {
             let groups = [&targets.uniform_group, &targets.input_group, &targets.upsample_group];
             let attachments = [color_attachment(&targets.hit.view, clear), color_attachment(&targets.fetches.view, clear)];
             let mask = Some(Depth::Clear(&targets.retrace_mask.view));
@@ -392,22 +467,23 @@ impl SsrPass {
 }
 
 /// What the trace binds when it is given no [`SceneTriangles`]: ids of zero ("unknown"
-/// everywhere), so the exact test never runs, over placeholder buffers.
+/// everywhere), so the exact test never runs, over placeholder buffers (no storage buffer
+/// without `storage`).
 struct NoTriangles {
     ids: wgpu::TextureView,
-    buffer: wgpu::Buffer,
+    buffer: Option<wgpu::Buffer>,
     model: wgpu::Buffer,
 }
 
 impl NoTriangles {
-    fn new(device: &wgpu::Device) -> Self {
+    fn new(device: &wgpu::Device, storage: bool) -> Self {
         let buffer = |label: &str, usage| {
             device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: 64, usage, mapped_at_creation: false })
         };
         Self {
             // Textures are created zeroed.
             ids: texel_view(device, "SsrPass::no_triangle_ids", crate::targets::TRIANGLE_FORMAT, wgpu::TextureUsages::empty()),
-            buffer: buffer("SsrPass::no_triangles", wgpu::BufferUsages::STORAGE),
+            buffer: storage.then(|| buffer("SsrPass::no_triangles", wgpu::BufferUsages::STORAGE)),
             model: buffer("SsrPass::no_triangles_model", wgpu::BufferUsages::UNIFORM),
         }
     }

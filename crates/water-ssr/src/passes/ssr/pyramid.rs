@@ -133,11 +133,12 @@ const WORKGROUP: u32 = 8;
 impl DepthPyramidPass {
     /// The three compute pipelines.
     pub fn new(device: &wgpu::Device) -> Self {
+        let caps = crate::context::Capabilities::of(device);
         let compute = wgpu::ShaderStages::COMPUTE;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("DepthPyramidPass::layout"),
             entries: &[
-                texture_entry_for(compute, 0, wgpu::TextureSampleType::Depth, wgpu::TextureViewDimension::D2),
+                texture_entry_for(compute, 0, caps.depth_sample_type(), wgpu::TextureViewDimension::D2),
                 storage_buffer_entry(1, wgpu::ShaderStages::COMPUTE, false),
                 uniform_entry(2, compute),
                 uniform_entry(3, compute),
@@ -145,7 +146,7 @@ impl DepthPyramidPass {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("DepthPyramidPass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::pyramid_module().into()),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::pyramid_module(&caps).into()),
         });
         let pipeline = |label: &str, entry: &str| crate::passes::compute_pipeline(device, label, &[&layout], &module, entry);
         Self {

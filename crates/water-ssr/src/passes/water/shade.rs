@@ -80,6 +80,7 @@ impl WaterShadePass {
                 wgpu::BindGroupEntry { binding: 3, resource: probe.as_entire_binding() },
             ],
         });
+        let caps = crate::context::Capabilities::of(device);
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let float = wgpu::TextureSampleType::Float { filterable: true };
         let (d2, cube) = (wgpu::TextureViewDimension::D2, wgpu::TextureViewDimension::Cube);
@@ -91,11 +92,11 @@ impl WaterShadePass {
                 texture_entry(2, unfilterable, d2),
                 texture_entry(3, unfilterable, d2),
                 texture_entry(4, float, d2),
-                texture_entry(5, wgpu::TextureSampleType::Depth, d2),
+                texture_entry(5, caps.depth_sample_type(), d2),
                 texture_entry(6, float, cube),
                 sampler_entry(7),
                 texture_entry(8, float, d2),
-                texture_entry(9, wgpu::TextureSampleType::Depth, d2),
+                texture_entry(9, caps.depth_sample_type(), d2),
                 texture_entry(10, unfilterable, d2),
             ],
         });
@@ -109,7 +110,7 @@ impl WaterShadePass {
             let label = |name: &str| format!("WaterShadePass::{name}{}", if probe { "_probe" } else { "" });
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(&label("shader")),
-                source: wgpu::ShaderSource::Wgsl(crate::shaders::water_shade_module(probe).into()),
+                source: wgpu::ShaderSource::Wgsl(crate::shaders::water_shade_module(probe, &caps).into()),
             });
             ShadePipelines {
                 main: fullscreen_pipeline(device, &label("pipeline"), &layout, &module, "fs_main", &[opaque(output_format)], WATER),

@@ -41,13 +41,14 @@ pub struct SurfaceTargets<'a> {
 impl WaterSurfacePass {
     /// The pipeline; the mesh is built by [`Self::prepare`].
     pub fn new(device: &wgpu::Device) -> Self {
+        let caps = crate::context::Capabilities::of(device);
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("WaterSurfacePass::layout"),
             entries: &[
                 uniform_entry(0, stages),
                 uniform_entry(1, stages),
-                texture_entry_for(wgpu::ShaderStages::FRAGMENT, 2, wgpu::TextureSampleType::Depth, wgpu::TextureViewDimension::D2),
+                texture_entry_for(wgpu::ShaderStages::FRAGMENT, 2, caps.depth_sample_type(), wgpu::TextureViewDimension::D2),
                 uniform_entry(3, wgpu::ShaderStages::VERTEX),
             ],
         });
@@ -58,7 +59,7 @@ impl WaterSurfacePass {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("WaterSurfacePass::shader"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::water_surface_module().into()),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::water_surface_module(&caps).into()),
         });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("WaterSurfacePass::pipeline"),
