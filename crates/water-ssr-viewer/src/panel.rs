@@ -109,6 +109,10 @@ pub struct PanelState {
     pub error: Option<String>,
     /// Button presses to handle.
     pub requests: Requests,
+    /// The tracing methods the device runs, which the method menus offer (all of them unless
+    /// the device has no compute: [`water_ssr::Capabilities::methods`]). Without Hi-Z there
+    /// is no depth pyramid, and the debug views leave the pyramid out too.
+    pub methods: Vec<TraceMethod>,
 }
 
 impl PanelState {
@@ -134,6 +138,7 @@ impl PanelState {
             help: false,
             error: None,
             requests: Requests::default(),
+            methods: TraceMethod::ALL.to_vec(),
         }
     }
 
@@ -168,13 +173,22 @@ pub struct PanelInfo<'a> {
 
 /// One line for each feature the device lacks that the image depends on. Timestamp queries
 /// only change the panel, whose performance section says so itself.
-pub fn capability_notes(features: wgpu::Features) -> Vec<String> {
+pub fn capability_notes(capabilities: &water_ssr::Capabilities) -> Vec<String> {
     let mut notes = Vec::new();
-    if !features.contains(wgpu::Features::PRIMITIVE_INDEX) {
+    if !capabilities.compute {
+        notes.push(NO_COMPUTE_NOTE.into());
+    }
+    if !capabilities.primitive_index {
         notes.push("exact hit test off: this adapter has no primitive index; hits use the thickness test".into());
+    } else if !capabilities.compute {
+        notes.push("exact hit test off: this adapter has no storage buffers to read the mesh from; hits use the thickness test".into());
     }
     notes
 }
+
+/// The panel's line where the device has no compute (WebGL2).
+pub const NO_COMPUTE_NOTE: &str =
+    "Hi-Z and the pyramid view off: this adapter has no compute shaders or storage buffers (WebGL2), which the depth pyramid needs";
 
 /// Adds the panel on the right of `ui` when it is visible.
 pub fn show(ui: &mut Ui, state: &mut PanelState, info: &PanelInfo<'_>) {
@@ -187,7 +201,7 @@ pub fn show(ui: &mut Ui, state: &mut PanelState, info: &PanelInfo<'_>) {
             section(ui, "Performance", true, |ui| performance(ui, state, info));
             section(ui, "View", true, |ui| view(ui, state, info));
             section(ui, "Screen-space reflections", true, |ui| {
-                ui.push_id("ssr_a", |ui| ssr_ui(ui, &mut state.ssr));
+                ui.push_id("ssr_a", |ui| ssr_ui(ui, &mut state.ssr, &state.methods));
                 ui.small(state.ssr.method.description());
             });
             section(ui, "A/B split screen", true, |ui| split(ui, state));
@@ -245,8 +259,11 @@ fn performance(ui: &mut Ui, _state: &mut PanelState, info: &PanelInfo<'_>) {
 
 fn view(ui: &mut Ui, state: &mut PanelState, info: &PanelInfo<'_>) {
     egui::ComboBox::from_label("debug view").selected_text(state.view.name()).show_ui(ui, |ui| {
+        let pyramid = state.methods.contains(&TraceMethod::HiZ);
         for (i, v) in DebugView::ALL.into_iter().enumerate() {
-            ui.selectable_value(&mut state.view, v, format!("{} {}", i + 1, v.name()));
+            if v != DebugView::Pyramid || pyramid {
+                ui.selectable_value(&mut state.view, v, format!("{} {}", i + 1, v.name()));
+            }
         }
     });
     ui.small(state.view.description());
@@ -282,7 +299,7 @@ fn split(ui: &mut Ui, state: &mut PanelState) {
         }
     });
     egui::CollapsingHeader::new("B's reflections").default_open(false).show(ui, |ui| {
-        ui.push_id("ssr_b", |ui| ssr_ui(ui, &mut state.ssr_b));
+        ui.push_id("ssr_b", |ui| ssr_ui(ui, &mut state.ssr_b, &state.methods));
     });
 }
 
@@ -310,7 +327,8 @@ fn color(ui: &mut Ui, c: &mut [f32; 3], text: &str) {
 }
 
 /// The ranges are [`SsrSettings::validate`]'s; a slider's lower end stands in for "above 0".
-fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
+/// The method menu offers `methods`.
+fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings, methods: &[TraceMethod]) {
     let SsrSettings {
         enabled,
         method,
@@ -351,7 +369,7 @@ fn ssr_ui(ui: &mut Ui, s: &mut SsrSettings) {
         ui.checkbox(reshade, "hits seen from the water")
             .on_hover_text("the hit's specular seen along the reflected ray, not from the camera");
         egui::ComboBox::from_label("method").selected_text(method.name()).show_ui(ui, |ui| {
-            for m in TraceMethod::ALL {
+            for &m in methods {
                 ui.selectable_value(method, m, m.name()).on_hover_text(m.description());
             }
         });
@@ -584,6 +602,35 @@ pub(crate) mod tests {
         h.click("Screenshot (F12)");
         assert!(h.state.requests.screenshot);
         assert_eq!(h.state.wants().ssr_b, Some(&h.state.ssr_b));
+    }
+
+    #[test]
+    fn without_compute_the_menus_offer_only_what_runs() {
+        let pyramid = format!("{} pyramid", DebugView::ALL.iter().position(|&v| v == DebugView::Pyramid).unwrap() + 1);
+        for (methods, offered) in [(TraceMethod::ALL.to_vec(), true), (water_ssr::Capabilities::WEBGL2.methods(), false)] {
+            let mut h = Harness::with(&water_ssr::Scene::default(), SsrSettings { method: TraceMethod::Dda, ..SsrSettings::default() });
+            h.state.methods = methods;
+            h.pass(Vec::new());
+            h.click("dda");
+            assert!(find_text(&h.shapes, "linear").is_some(), "the method menu is open");
+            assert_eq!(find_text(&h.shapes, "hiz").is_some(), offered, "hiz offered: {offered}");
+            h.click("final");
+            assert!(find_text(&h.shapes, "1 final").is_some(), "the debug view menu is open");
+            assert_eq!(find_text(&h.shapes, &pyramid).is_some(), offered, "the pyramid view offered: {offered}");
+        }
+    }
+
+    #[test]
+    fn the_notes_say_what_the_adapter_lacks_one_line_each() {
+        use water_ssr::Capabilities;
+        assert!(capability_notes(&Capabilities::FULL).is_empty());
+        let webgl2 = capability_notes(&Capabilities::WEBGL2);
+        assert_eq!(webgl2.len(), 2, "{webgl2:?}");
+        assert_eq!(webgl2[0], NO_COMPUTE_NOTE);
+        assert!(webgl2[1].contains("no primitive index"), "{webgl2:?}");
+        let storage = capability_notes(&Capabilities { compute: false, ..Capabilities::FULL });
+        assert!(storage[1].contains("no storage buffers"), "{storage:?}");
+        assert!(NO_COMPUTE_NOTE.contains("Hi-Z") && NO_COMPUTE_NOTE.contains("WebGL2"));
     }
 
     #[test]

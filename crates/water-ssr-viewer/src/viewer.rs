@@ -127,7 +127,10 @@ impl Viewer {
     /// browser hands out the GPU asynchronously; natively it is run with `pollster`.
     pub async fn new(opened: Opened, args: ViewerOptions, resolved: ViewerScene) -> anyhow::Result<Self> {
         let Opened { window, instance, surface } = opened;
-        let ctx = GpuContext::with_instance_async(instance, Some(&surface)).await.context("cannot start the GPU")?;
+        let ctx = GpuContext::with_instance_limits_async(instance, Some(&surface), water_ssr::LimitsRequest::from_env())
+            .await
+            .context("cannot start the GPU")?;
+        let capabilities = ctx.capabilities();
         log_adapter(&ctx);
         let lost = watch_device_loss(&ctx.device);
         let surface = WindowSurface::new(&ctx, window.clone(), surface, !args.no_vsync)?;
@@ -144,8 +147,14 @@ impl Viewer {
         );
         let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, surface.format(), egui_wgpu::RendererOptions::default());
 
-        let ViewerScene { scene, camera, ssr } = resolved;
+        let ViewerScene { scene, camera, mut ssr } = resolved;
+        if let Err(e) = capabilities.check_method(ssr.method) {
+            // The panel then offers only the methods that run, and says why.
+            log::info!("{e}; tracing with dda instead");
+            ssr.method = water_ssr::TraceMethod::Dda;
+        }
         let mut panel = PanelState::new(&scene, ssr.clone(), camera.fov_y_deg);
+        panel.methods = capabilities.methods();
         panel.time = args.time;
         panel.paused = args.paused;
         panel.view = args.debug_view;
@@ -166,7 +175,7 @@ impl Viewer {
             stats: args.stats,
             lose_device_after: args.lose_device_after,
         };
-        let notes = crate::panel::capability_notes(ctx.device.features());
+        let notes = crate::panel::capability_notes(&capabilities);
         Ok(Self {
             surface,
             egui_renderer,

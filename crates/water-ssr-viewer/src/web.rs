@@ -1,5 +1,5 @@
-//! The viewer in a web page: winit's canvas, the browser's WebGPU, and what the page and its
-//! test read back. The `water-ssr-web` crate starts it from the page's URL query.
+//! The viewer in a web page: winit's canvas, the browser's WebGPU (or WebGL2 where it has
+//! none), and what the page and its test read back. The `water-ssr-web` crate starts it from the page's URL query.
 //!
 //! The browser hands out the GPU asynchronously and a page must never block, so the viewer is
 //! set up in a spawned future ([`Viewer::new`] is the native code path too, run there with
@@ -37,7 +37,8 @@ pub const MESSAGE_ID: &str = "water-ssr-message";
 pub struct PageState {
     /// `starting`, `running`, `done` (a scripted run's frames are drawn) or `failed`.
     pub state: &'static str,
-    /// The GPU adapter and its backend, e.g. `SwiftShader Device (BrowserWebGpu)`.
+    /// The GPU adapter and its backend, e.g. `SwiftShader Device (BrowserWebGpu)`, or `(Gl)`
+    /// on WebGL2.
     pub adapter: String,
     /// Frames presented so far.
     pub frames: u32,
@@ -49,6 +50,14 @@ pub struct PageState {
     pub timestamps: bool,
     /// Whether the device has primitive indices (the exact hit test).
     pub primitive_index: bool,
+    /// Whether the device has compute shaders and storage buffers (not on WebGL2).
+    pub compute: bool,
+    /// The tracing methods the panel offers.
+    pub methods: Vec<&'static str>,
+    /// The method side A traces with.
+    pub method: &'static str,
+    /// The panel's lines on what the adapter lacks.
+    pub notes: Vec<String>,
     /// wgpu validation errors counted.
     pub validation_errors: usize,
     /// The camera's eye, metres.
@@ -194,6 +203,10 @@ impl WebApp {
                 let features = viewer.ctx.device.features();
                 self.state.timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY);
                 self.state.primitive_index = features.contains(wgpu::Features::PRIMITIVE_INDEX);
+                self.state.compute = viewer.ctx.capabilities().compute;
+                self.state.methods = viewer.panel.methods.iter().map(|m| m.name()).collect();
+                self.state.method = viewer.panel.ssr.method.name();
+                self.state.notes = viewer.notes.clone();
                 WINDOW.with(|w| *w.borrow_mut() = Some(viewer.window.clone()));
                 viewer.window.request_redraw();
                 self.viewer = Some(viewer);
