@@ -55,7 +55,7 @@ pub struct Capabilities {
     /// `Features::TIMESTAMP_QUERY`: per-pass GPU times.
     pub timestamps: bool,
     /// Depth textures are bound as unfilterable float textures and read through their red
-    /// channel ([`crate::shaders::depth_reads`]): on wgpu's GL backend, whose GLSL has no
+    /// channel through a nearest sampler ([`crate::shaders::depth_reads`]): on wgpu's GL backend, whose GLSL has no
     /// `textureLoad` of a depth texture, and wherever there is no compute, so that the
     /// WebGL2 path runs the same shaders on any backend.
     pub float_depth: bool,
@@ -81,15 +81,6 @@ impl Capabilities {
     /// WebGL2's: no compute, storage buffers, primitive index or timestamps; depth read as
     /// float.
     pub const WEBGL2: Self = Self { compute: false, primitive_index: false, timestamps: false, float_depth: true };
-
-    /// The sample type of the depth textures that the passes read.
-    pub(crate) fn depth_sample_type(&self) -> wgpu::TextureSampleType {
-        if self.float_depth {
-            wgpu::TextureSampleType::Float { filterable: false }
-        } else {
-            wgpu::TextureSampleType::Depth
-        }
-    }
 
     /// Whether the exact hit test can run: it needs triangle ids and the mesh in storage
     /// buffers.

@@ -90,17 +90,27 @@ fn module(parts: &[&str]) -> String {
 }
 
 /// WGSL of `depth_texture`, the type of the depth textures a module reads, and
-/// `load_depth(t, texel)`, their NDC depth at a texel: a `texture_depth_2d`, or with
-/// `float_depth` (wgpu's GL backend, whose GLSL has no `textureLoad` of a depth texture;
-/// WebGL2) a `texture_2d<f32>` read through its red channel, bound with an unfilterable float
-/// sample type ([`Capabilities::float_depth`]).
-pub fn depth_reads(float_depth: bool) -> &'static str {
+/// `load_depth(t, texel)`, their NDC depth at a texel (inside the texture): a
+/// `texture_depth_2d` read by `textureLoad`, or with `float_depth` (wgpu's GL backend, whose
+/// GLSL has no `textureLoad` of a depth texture; WebGL2) a `texture_2d<f32>` bound with an
+/// unfilterable float sample type and sampled at the texel's centre through the nearest
+/// sampler `depth_nearest` at `sampler` (group, binding): GLSL ES 3.00 reads a depth texture
+/// only with nearest filtering, which a texture sampled without a sampler object does not have
+/// in wgpu's GL backend ([`Capabilities::float_depth`], [`crate::passes::DepthReads`]).
+pub fn depth_reads(float_depth: bool, (group, binding): (u32, u32)) -> String {
     if float_depth {
-        "alias depth_texture = texture_2d<f32>;\n\
-         fn load_depth(t: depth_texture, texel: vec2<i32>) -> f32 { return textureLoad(t, texel, 0).x; }\n"
+        format!(
+            "alias depth_texture = texture_2d<f32>;\n\
+             @group({group}) @binding({binding}) var depth_nearest: sampler;\n\
+             fn load_depth(t: depth_texture, texel: vec2<i32>) -> f32 {{\n\
+             \x20   let uv = (vec2<f32>(texel) + 0.5) / vec2<f32>(textureDimensions(t));\n\
+             \x20   return textureSampleLevel(t, depth_nearest, uv, 0.0).x;\n\
+             }}\n"
+        )
     } else {
         "alias depth_texture = texture_depth_2d;\n\
          fn load_depth(t: depth_texture, texel: vec2<i32>) -> f32 { return textureLoad(t, texel, 0); }\n"
+            .to_owned()
     }
 }
 
@@ -127,14 +137,16 @@ pub fn sky_module() -> String {
 
 /// Complete module source of the water surface pass for a device of `caps`.
 pub fn water_surface_module(caps: &Capabilities) -> String {
-    module(&[depth_reads(caps.float_depth), COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
+    let depth = depth_reads(caps.float_depth, crate::passes::water::surface::DEPTH_SAMPLER);
+    module(&[&depth, COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
 }
 
 /// Complete module source of the water shading pass for a device of `caps`; without `probe` the planar fallback's
 /// lookup is compiled out (under a uniform test alone it doubled the pass on llvmpipe).
 pub fn water_shade_module(probe: bool, caps: &Capabilities) -> String {
     let compiled = format!("const PROBE_COMPILED: bool = {probe};\n");
-    module(&[&compiled, depth_reads(caps.float_depth), COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
+    let depth = depth_reads(caps.float_depth, crate::passes::water::shade::DEPTH_SAMPLER);
+    module(&[&compiled, &depth, COMMON, FULLSCREEN, GERSTNER, PLANAR, WATER_SHADE])
 }
 
 /// A read-only array that a pass reads from a storage buffer: its WGSL name, element type,
@@ -177,10 +189,11 @@ pub fn read_only_arrays(arrays: &[StorageArray], storage: bool) -> String {
 pub fn ssr_trace_module(method: TraceMethod, caps: &Capabilities) -> String {
     let pick = format!("const TRACE_METHOD: u32 = {}u;\n", method.code());
     let arrays = read_only_arrays(&crate::passes::ssr::STORAGE_ARRAYS, caps.compute);
+    let depth = depth_reads(caps.float_depth, crate::passes::ssr::DEPTH_SAMPLER);
     module(&[
         &pick,
         &arrays,
-        depth_reads(caps.float_depth),
+        &depth,
         COMMON,
         FULLSCREEN,
         SSR_PYRAMID_LAYOUT,
@@ -202,7 +215,8 @@ pub fn ssr_upsample_module(method: TraceMethod, caps: &Capabilities) -> String {
 
 /// Complete module source of the depth pyramid pass for a device of `caps` (with compute).
 pub fn pyramid_module(caps: &Capabilities) -> String {
-    module(&[depth_reads(caps.float_depth), SSR_PYRAMID_LAYOUT, SSR_PYRAMID])
+    let depth = depth_reads(caps.float_depth, crate::passes::ssr::pyramid::DEPTH_SAMPLER);
+    module(&[&depth, SSR_PYRAMID_LAYOUT, SSR_PYRAMID])
 }
 
 /// Complete module source of the debug-view pass for a device of `caps`; without
@@ -211,7 +225,8 @@ pub fn pyramid_module(caps: &Capabilities) -> String {
 pub fn debug_view_module(caps: &Capabilities) -> String {
     let views = crate::passes::debug_view::DebugView::wgsl_constants();
     let arrays = read_only_arrays(&[crate::passes::debug_view::PYRAMID_ARRAY], caps.compute);
-    module(&[&views, &arrays, depth_reads(caps.float_depth), COMMON, SSR_PYRAMID_LAYOUT, DEBUG_VIEW])
+    let depth = depth_reads(caps.float_depth, crate::passes::debug_view::DEPTH_SAMPLER);
+    module(&[&views, &arrays, &depth, COMMON, SSR_PYRAMID_LAYOUT, DEBUG_VIEW])
 }
 
 /// Every complete module, with its name, for validation: a full device's, then the

@@ -102,3 +102,45 @@ fn without_compute_linear_and_dda_draw_what_the_full_path_draws() {
     assert_clean(&full);
     assert_clean(&webgl2);
 }
+
+/// Every debug view but the pyramid's (which has no pyramid to show there) of a dda frame,
+/// drawn by the debug-view pass with WebGL2's limits (no storage binding, depth read as float).
+fn debug_views(ctx: &GpuContext, ssr: &SsrSettings) -> Vec<Vec<u8>> {
+    use water_ssr::passes::debug_view::{DebugView, DebugViewFrame, DebugViewPass};
+    use water_ssr::targets::Target;
+    let (camera, format) = (Camera::default(), water_ssr::OFFSCREEN_FORMAT);
+    let config = RendererConfig { size: SIZE, output_format: format, debug_outputs: true };
+    let mut renderer = Renderer::new(ctx, config, Scene::default(), ssr.clone()).unwrap();
+    let output = Target::new(&ctx.device, "WebGl2Test::output", SIZE, format);
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    renderer.render(&mut encoder, &output.view, &water_ssr::FrameInput { camera, time: 0.0 });
+    ctx.queue.submit([encoder.finish()]);
+    let pass = DebugViewPass::new(&ctx.device, format);
+    let bindings = pass.bind(&ctx.device, &output.view, &renderer);
+    let views = DebugView::ALL.into_iter().filter(|&v| v != DebugView::Pyramid);
+    views
+        .map(|view| {
+            let target = Target::new(&ctx.device, "WebGl2Test::view", SIZE, format);
+            pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &camera, size: SIZE, ssr, pyramid_level: 0 });
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            pass.record(&mut encoder, &bindings, &target.view);
+            ctx.queue.submit([encoder.finish()]);
+            water_ssr::readback::read_rgba8(&ctx.device, &ctx.queue, &target.texture).unwrap().data
+        })
+        .collect()
+}
+
+#[test]
+fn without_compute_the_debug_views_show_what_the_full_path_shows() {
+    let (full, webgl2) = (context(), webgl2_context());
+    let mut ssr = SsrSettings { method: TraceMethod::Dda, ..SsrSettings::default() };
+    ssr.validation.exact = false;
+    let (a, b) = (debug_views(&full, &ssr), debug_views(&webgl2, &ssr));
+    assert_eq!(a.len(), water_ssr::passes::debug_view::DebugView::ALL.len() - 1);
+    for (i, (a, b)) in a.iter().zip(&b).enumerate() {
+        assert!(a.iter().any(|&v| v != a[0]), "view {i} is blank: a meaningless comparison");
+        assert!(a == b, "view {i} differs without compute");
+    }
+    assert_clean(&full);
+    assert_clean(&webgl2);
+}

@@ -8,7 +8,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use super::{linear_sampler, sampler_entry, texture_entry, uniform_buffer, uniform_entry};
+use super::{linear_sampler, sampler_entry, texture_entry, uniform_buffer, uniform_entry, DepthReads};
 use crate::camera::Camera;
 use crate::renderer::Renderer;
 use crate::settings::SsrSettings;
@@ -181,8 +181,13 @@ pub struct DebugViewBindings {
 pub const PYRAMID_ARRAY: crate::shaders::StorageArray =
     crate::shaders::StorageArray { name: "pyramid", element: "f32", group: 0, binding: 10 };
 
+/// The group and binding of the nearest sampler that reads the depths where depth is read as
+/// float ([`crate::shaders::depth_reads`]).
+pub const DEPTH_SAMPLER: (u32, u32) = (0, 13);
+
 /// Draws a [`DebugView`] of a renderer's output into a caller's render pass.
 pub struct DebugViewPass {
+    depth: DepthReads,
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
@@ -193,6 +198,7 @@ impl DebugViewPass {
     /// The pipeline for render passes whose colour attachment has `output_format`.
     pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
         let caps = crate::context::Capabilities::of(device);
+        let depth = DepthReads::new(device, "DebugViewPass::depth_sampler", DEPTH_SAMPLER.1, wgpu::ShaderStages::FRAGMENT);
         let float = wgpu::TextureSampleType::Float { filterable: true };
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let d2 = wgpu::TextureViewDimension::D2;
@@ -201,15 +207,16 @@ impl DebugViewPass {
             texture_entry(1, float, d2),
             texture_entry(2, float, d2),
             texture_entry(3, float, d2),
-            texture_entry(4, caps.depth_sample_type(), d2),
+            texture_entry(4, depth.sample_type(), d2),
             sampler_entry(5),
-            texture_entry(6, caps.depth_sample_type(), d2),
+            texture_entry(6, depth.sample_type(), d2),
             texture_entry(7, unfilterable, d2),
             texture_entry(8, unfilterable, d2),
             texture_entry(9, unfilterable, d2),
             uniform_entry(11, wgpu::ShaderStages::FRAGMENT),
             texture_entry(12, float, d2),
         ];
+        entries.extend(depth.layout_entry());
         if caps.compute {
             entries.push(super::ssr::pyramid::storage_buffer_entry(PYRAMID_ARRAY.binding, wgpu::ShaderStages::FRAGMENT, true));
         }
@@ -220,7 +227,7 @@ impl DebugViewPass {
         let pipeline = pipeline(device, &layout, output_format, &caps);
         // Zero: "no water here" where the debug targets are absent.
         let blank = super::texel_view(device, "DebugViewPass::blank", DEBUG_FORMAT, wgpu::TextureUsages::empty());
-        Self { layout, pipeline, sampler: linear_sampler(device, "DebugViewPass::sampler"), blank }
+        Self { depth, layout, pipeline, sampler: linear_sampler(device, "DebugViewPass::sampler"), blank }
     }
 
     /// Binds `final_color` (the view the renderer drew into, any filterable float format)
@@ -247,6 +254,7 @@ impl DebugViewPass {
             wgpu::BindGroupEntry { binding: 11, resource: water.ssr.pyramid_layout.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 12, resource: view(&renderer.probe_targets().color.view) },
         ];
+        entries.extend(self.depth.group_entry());
         if let Some(pyramid) = &water.ssr.pyramid {
             entries.push(wgpu::BindGroupEntry { binding: PYRAMID_ARRAY.binding, resource: pyramid.buffer.as_entire_binding() });
         }

@@ -135,6 +135,49 @@ pub(crate) fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// How a pass reads its depth textures ([`crate::Capabilities::float_depth`]): bound as
+/// depth, or as unfilterable float with a nearest sampler at `binding`
+/// ([`crate::shaders::depth_reads`]).
+pub(crate) struct DepthReads {
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    /// The nearest sampler, with `float_depth` only.
+    sampler: Option<wgpu::Sampler>,
+}
+
+impl DepthReads {
+    /// For a pass whose modules read depth with [`crate::shaders::depth_reads`]'s sampler at
+    /// `binding` (of the group that the depth textures are in), in `visibility`.
+    pub(crate) fn new(device: &wgpu::Device, label: &str, binding: u32, visibility: wgpu::ShaderStages) -> Self {
+        let float_depth = crate::context::Capabilities::of(device).float_depth;
+        let sampler = float_depth.then(|| device.create_sampler(&wgpu::SamplerDescriptor { label: Some(label), ..Default::default() }));
+        Self { binding, visibility, sampler }
+    }
+
+    /// The sample type of the depth textures' layout entries.
+    pub(crate) fn sample_type(&self) -> wgpu::TextureSampleType {
+        match self.sampler {
+            Some(_) => wgpu::TextureSampleType::Float { filterable: false },
+            None => wgpu::TextureSampleType::Depth,
+        }
+    }
+
+    /// The sampler's layout entry, if any, for the group's layout.
+    pub(crate) fn layout_entry(&self) -> Option<wgpu::BindGroupLayoutEntry> {
+        self.sampler.as_ref().map(|_| wgpu::BindGroupLayoutEntry {
+            binding: self.binding,
+            visibility: self.visibility,
+            ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+            count: None,
+        })
+    }
+
+    /// The sampler's bind group entry, if any.
+    pub(crate) fn group_entry(&self) -> Option<wgpu::BindGroupEntry<'_>> {
+        self.sampler.as_ref().map(|s| wgpu::BindGroupEntry { binding: self.binding, resource: wgpu::BindingResource::Sampler(s) })
+    }
+}
+
 pub(crate) fn linear_sampler(device: &wgpu::Device, label: &str) -> wgpu::Sampler {
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some(label),

@@ -11,7 +11,7 @@ use wgpu::util::DeviceExt;
 use crate::context::Capabilities;
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, texel_view, texture_entry_for,
-    uniform_buffer, uniform_entry, Coverage,
+    uniform_buffer, uniform_entry, Coverage, DepthReads,
 };
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
 use crate::shaders::StorageArray;
@@ -36,6 +36,10 @@ pub const STORAGE_ARRAYS: [StorageArray; 4] = [
     StorageArray { name: "triangle_indices", element: "u32", group: 1, binding: 7 },
     StorageArray { name: "triangle_neighbours", element: "u32", group: 1, binding: 8 },
 ];
+
+/// The group and binding of the nearest sampler that reads the scene depth where depth is read
+/// as float ([`crate::shaders::depth_reads`]).
+pub const DEPTH_SAMPLER: (u32, u32) = (1, 9);
 
 /// What the trace reads; all views have the output's size.
 pub struct SsrInputs<'a> {
@@ -215,6 +219,7 @@ impl TracePipelines {
 
 /// The depth pyramid and the trace.
 pub struct SsrPass {
+    depth: DepthReads,
     camera: wgpu::Buffer,
     settings: wgpu::Buffer,
     uniform_layout: wgpu::BindGroupLayout,
@@ -250,13 +255,15 @@ impl SsrPass {
         let settings = uniform_buffer::<SsrUniform>(device, "SsrPass::settings");
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let d2 = wgpu::TextureViewDimension::D2;
+        let depth = DepthReads::new(device, "SsrPass::depth_sampler", DEPTH_SAMPLER.1, fragment);
         let mut inputs = vec![
-            texture_entry_for(fragment, 0, capabilities.depth_sample_type(), d2),
+            texture_entry_for(fragment, 0, depth.sample_type(), d2),
             texture_entry_for(fragment, 1, unfilterable, d2),
             texture_entry_for(fragment, 3, unfilterable, d2),
             texture_entry_for(fragment, 4, unfilterable, d2),
             texture_entry_for(fragment, 5, wgpu::TextureSampleType::Uint, d2),
         ];
+        inputs.extend(depth.layout_entry());
         if capabilities.compute {
             inputs.extend(STORAGE_ARRAYS.iter().map(|a| pyramid::storage_buffer_entry(a.binding, fragment, true)));
         }
@@ -282,6 +289,7 @@ impl SsrPass {
         let upsample_pipeline_layout = layout("SsrPass::upsample_pipeline_layout", &[&uniform_layout, &input_layout, &upsample_layout]);
         let pipelines = TracePipelines::new(device, capabilities, &trace_layout, &upsample_pipeline_layout);
         Self {
+            depth,
             camera,
             settings,
             uniform_layout,
@@ -347,6 +355,7 @@ impl SsrPass {
             wgpu::BindGroupEntry { binding: 4, resource: view(inputs.surface_normal) },
             wgpu::BindGroupEntry { binding: 5, resource: view(ids) },
         ];
+        entries.extend(self.depth.group_entry());
         if let (Some(pyramid), Some(placeholder)) = (&pyramid, &none.buffer) {
             let (vertices, indices, neighbours) = match triangles {
                 Some(t) => (t.buffers.vertices, t.buffers.indices, t.buffers.neighbours),

@@ -9,7 +9,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::passes::{texture_entry_for, uniform_entry};
+use crate::passes::{texture_entry_for, uniform_entry, DepthReads};
 use crate::readback::{ReadbackError, ScalarImage};
 
 /// Most levels a pyramid can have (a 32768-pixel side); the WGSL array has this length.
@@ -122,6 +122,7 @@ impl DepthPyramid {
 /// Builds a [`DepthPyramid`]: a copy of the depth into level 0, one min reduction per level,
 /// then the occupied bounds.
 pub struct DepthPyramidPass {
+    depth: DepthReads,
     layout: wgpu::BindGroupLayout,
     copy_pipeline: wgpu::ComputePipeline,
     reduce_pipeline: wgpu::ComputePipeline,
@@ -130,20 +131,25 @@ pub struct DepthPyramidPass {
 
 const WORKGROUP: u32 = 8;
 
+/// The group and binding of the nearest sampler that reads the depth where depth is read as
+/// float (wgpu's GL backend: [`crate::shaders::depth_reads`]).
+pub const DEPTH_SAMPLER: (u32, u32) = (0, 4);
+
 impl DepthPyramidPass {
     /// The three compute pipelines.
     pub fn new(device: &wgpu::Device) -> Self {
         let caps = crate::context::Capabilities::of(device);
         let compute = wgpu::ShaderStages::COMPUTE;
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("DepthPyramidPass::layout"),
-            entries: &[
-                texture_entry_for(compute, 0, caps.depth_sample_type(), wgpu::TextureViewDimension::D2),
-                storage_buffer_entry(1, wgpu::ShaderStages::COMPUTE, false),
-                uniform_entry(2, compute),
-                uniform_entry(3, compute),
-            ],
-        });
+        let depth = DepthReads::new(device, "DepthPyramidPass::depth_sampler", DEPTH_SAMPLER.1, compute);
+        let mut entries = vec![
+            texture_entry_for(compute, 0, depth.sample_type(), wgpu::TextureViewDimension::D2),
+            storage_buffer_entry(1, wgpu::ShaderStages::COMPUTE, false),
+            uniform_entry(2, compute),
+            uniform_entry(3, compute),
+        ];
+        entries.extend(depth.layout_entry());
+        let layout = device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("DepthPyramidPass::layout"), entries: &entries });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("DepthPyramidPass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::pyramid_module(&caps).into()),
@@ -153,6 +159,7 @@ impl DepthPyramidPass {
             copy_pipeline: pipeline("DepthPyramidPass::copy_pipeline", "copy_level0"),
             reduce_pipeline: pipeline("DepthPyramidPass::reduce_pipeline", "reduce"),
             bounds_pipeline: pipeline("DepthPyramidPass::bounds_pipeline", "bounds"),
+            depth,
             layout,
         }
     }
@@ -178,15 +185,17 @@ impl DepthPyramidPass {
         let groups = (0..layout.count)
             .map(|level| {
                 let target = init("DepthPyramid::target_level", bytemuck::bytes_of(&[level, 0, 0, 0]));
+                let mut entries = vec![
+                    wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(depth) },
+                    wgpu::BindGroupEntry { binding: 1, resource: buffer.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 2, resource: layout_buffer.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 3, resource: target.as_entire_binding() },
+                ];
+                entries.extend(self.depth.group_entry());
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("DepthPyramid::level_group"),
                     layout: &self.layout,
-                    entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(depth) },
-                        wgpu::BindGroupEntry { binding: 1, resource: buffer.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: 2, resource: layout_buffer.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: 3, resource: target.as_entire_binding() },
-                    ],
+                    entries: &entries,
                 })
             })
             .collect();

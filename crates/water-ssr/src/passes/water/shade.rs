@@ -3,7 +3,7 @@
 
 use crate::passes::{
     color_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry, texture_entry,
-    uniform_buffer, uniform_entry, Coverage,
+    uniform_buffer, uniform_entry, Coverage, DepthReads,
 };
 
 /// Shading runs only where the surface pass drew water.
@@ -35,8 +35,13 @@ pub struct ShadeInputs<'a> {
     pub scene_normal: &'a wgpu::TextureView,
 }
 
+/// The group and binding of the nearest sampler that reads the scene's and the probe's depth
+/// where depth is read as float ([`crate::shaders::depth_reads`]).
+pub const DEPTH_SAMPLER: (u32, u32) = (1, 11);
+
 /// Shades the water pixels over a colour target.
 pub struct WaterShadePass {
+    depth: DepthReads,
     camera: wgpu::Buffer,
     light: wgpu::Buffer,
     water: wgpu::Buffer,
@@ -81,25 +86,26 @@ impl WaterShadePass {
             ],
         });
         let caps = crate::context::Capabilities::of(device);
+        let depth = DepthReads::new(device, "WaterShadePass::depth_sampler", DEPTH_SAMPLER.1, wgpu::ShaderStages::FRAGMENT);
         let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
         let float = wgpu::TextureSampleType::Float { filterable: true };
         let (d2, cube) = (wgpu::TextureViewDimension::D2, wgpu::TextureViewDimension::Cube);
-        let input_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("WaterShadePass::input_layout"),
-            entries: &[
-                texture_entry(0, unfilterable, d2),
-                texture_entry(1, unfilterable, d2),
-                texture_entry(2, unfilterable, d2),
-                texture_entry(3, unfilterable, d2),
-                texture_entry(4, float, d2),
-                texture_entry(5, caps.depth_sample_type(), d2),
-                texture_entry(6, float, cube),
-                sampler_entry(7),
-                texture_entry(8, float, d2),
-                texture_entry(9, caps.depth_sample_type(), d2),
-                texture_entry(10, unfilterable, d2),
-            ],
-        });
+        let mut entries = vec![
+            texture_entry(0, unfilterable, d2),
+            texture_entry(1, unfilterable, d2),
+            texture_entry(2, unfilterable, d2),
+            texture_entry(3, unfilterable, d2),
+            texture_entry(4, float, d2),
+            texture_entry(5, depth.sample_type(), d2),
+            texture_entry(6, float, cube),
+            sampler_entry(7),
+            texture_entry(8, float, d2),
+            texture_entry(9, depth.sample_type(), d2),
+            texture_entry(10, unfilterable, d2),
+        ];
+        entries.extend(depth.layout_entry());
+        let input_layout = device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("WaterShadePass::input_layout"), entries: &entries });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("WaterShadePass::pipeline_layout"),
             bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
@@ -121,6 +127,7 @@ impl WaterShadePass {
             with_probe: pipelines(true),
             without_probe: pipelines(false),
             probe_on: false,
+            depth,
             camera,
             light,
             water,
@@ -134,22 +141,24 @@ impl WaterShadePass {
     /// The bind group over `inputs`.
     pub fn bind(&self, device: &wgpu::Device, inputs: &ShadeInputs<'_>) -> wgpu::BindGroup {
         let view = wgpu::BindingResource::TextureView;
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: view(inputs.surface_position) },
+            wgpu::BindGroupEntry { binding: 1, resource: view(inputs.surface_normal) },
+            wgpu::BindGroupEntry { binding: 2, resource: view(inputs.ssr_hit) },
+            wgpu::BindGroupEntry { binding: 3, resource: view(inputs.ssr_fetches) },
+            wgpu::BindGroupEntry { binding: 4, resource: view(inputs.scene_color) },
+            wgpu::BindGroupEntry { binding: 5, resource: view(inputs.scene_depth) },
+            wgpu::BindGroupEntry { binding: 6, resource: view(inputs.environment) },
+            wgpu::BindGroupEntry { binding: 7, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+            wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe_color) },
+            wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe_depth) },
+            wgpu::BindGroupEntry { binding: 10, resource: view(inputs.scene_normal) },
+        ];
+        entries.extend(self.depth.group_entry());
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("WaterShadePass::input_group"),
             layout: &self.input_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: view(inputs.surface_position) },
-                wgpu::BindGroupEntry { binding: 1, resource: view(inputs.surface_normal) },
-                wgpu::BindGroupEntry { binding: 2, resource: view(inputs.ssr_hit) },
-                wgpu::BindGroupEntry { binding: 3, resource: view(inputs.ssr_fetches) },
-                wgpu::BindGroupEntry { binding: 4, resource: view(inputs.scene_color) },
-                wgpu::BindGroupEntry { binding: 5, resource: view(inputs.scene_depth) },
-                wgpu::BindGroupEntry { binding: 6, resource: view(inputs.environment) },
-                wgpu::BindGroupEntry { binding: 7, resource: wgpu::BindingResource::Sampler(&self.sampler) },
-                wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe_color) },
-                wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe_depth) },
-                wgpu::BindGroupEntry { binding: 10, resource: view(inputs.scene_normal) },
-            ],
+            entries: &entries,
         })
     }
 

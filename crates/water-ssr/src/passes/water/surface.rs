@@ -6,7 +6,9 @@ use wgpu::util::DeviceExt;
 use crate::scene::water_mesh::MeshUniform;
 use crate::scene::{GridShape, MeshView};
 
-use crate::passes::{color_attachment, depth_attachment, depth_state, opaque, texture_entry_for, uniform_buffer, uniform_entry};
+use crate::passes::{
+    color_attachment, depth_attachment, depth_state, opaque, texture_entry_for, uniform_buffer, uniform_entry, DepthReads,
+};
 use crate::targets::{NORMAL_FORMAT, POSITION_FORMAT};
 use crate::uniforms::{CameraUniform, WaterUniform};
 
@@ -18,8 +20,13 @@ struct MeshIndices {
     count: u32,
 }
 
+/// The group and binding of the nearest sampler that reads the clip depth where depth is read
+/// as float ([`crate::shaders::depth_reads`]).
+pub const DEPTH_SAMPLER: (u32, u32) = (0, 4);
+
 /// Draws the water mesh into the position and normal targets and a depth target.
 pub struct WaterSurfacePass {
+    depth: DepthReads,
     camera: wgpu::Buffer,
     water: wgpu::Buffer,
     mesh_uniform: wgpu::Buffer,
@@ -42,16 +49,17 @@ impl WaterSurfacePass {
     /// The pipeline; the mesh is built by [`Self::prepare`].
     pub fn new(device: &wgpu::Device) -> Self {
         let caps = crate::context::Capabilities::of(device);
+        let depth = DepthReads::new(device, "WaterSurfacePass::depth_sampler", DEPTH_SAMPLER.1, wgpu::ShaderStages::FRAGMENT);
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("WaterSurfacePass::layout"),
-            entries: &[
-                uniform_entry(0, stages),
-                uniform_entry(1, stages),
-                texture_entry_for(wgpu::ShaderStages::FRAGMENT, 2, caps.depth_sample_type(), wgpu::TextureViewDimension::D2),
-                uniform_entry(3, wgpu::ShaderStages::VERTEX),
-            ],
-        });
+        let mut entries = vec![
+            uniform_entry(0, stages),
+            uniform_entry(1, stages),
+            texture_entry_for(wgpu::ShaderStages::FRAGMENT, 2, depth.sample_type(), wgpu::TextureViewDimension::D2),
+            uniform_entry(3, wgpu::ShaderStages::VERTEX),
+        ];
+        entries.extend(depth.layout_entry());
+        let layout = device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("WaterSurfacePass::layout"), entries: &entries });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("WaterSurfacePass::pipeline_layout"),
             bind_group_layouts: &[Some(&layout)],
@@ -83,6 +91,7 @@ impl WaterSurfacePass {
             cache: None,
         });
         Self {
+            depth,
             camera: uniform_buffer::<CameraUniform>(device, "WaterSurfacePass::camera"),
             water: uniform_buffer::<WaterUniform>(device, "WaterSurfacePass::water"),
             mesh_uniform: uniform_buffer::<MeshUniform>(device, "WaterSurfacePass::mesh"),
@@ -94,15 +103,17 @@ impl WaterSurfacePass {
 
     /// The bind group over a clip depth (water behind it is not drawn).
     pub fn bind(&self, device: &wgpu::Device, clip_depth: &wgpu::TextureView) -> wgpu::BindGroup {
+        let mut entries = vec![
+            wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: self.water.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(clip_depth) },
+            wgpu::BindGroupEntry { binding: 3, resource: self.mesh_uniform.as_entire_binding() },
+        ];
+        entries.extend(self.depth.group_entry());
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("WaterSurfacePass::group"),
             layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: self.water.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(clip_depth) },
-                wgpu::BindGroupEntry { binding: 3, resource: self.mesh_uniform.as_entire_binding() },
-            ],
+            entries: &entries,
         })
     }
 
