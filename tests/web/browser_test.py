@@ -12,6 +12,10 @@ frames at a fixed time, and checks:
   - a simulated mouse drag turns the camera and changes the image;
   - a bad URL query and a bad dropped model are reported in the page, not panicked on, and a
     good dropped model is loaded.
+Then it loads the page once more in a Chromium without a WebGPU adapter (WebGL2 on ANGLE's
+SwiftShader) and checks that it runs on WebGL2 (wgpu's Gl backend): frames presented,
+no validation or console error, Hi-Z not offered and the panel saying why, and the screenshot
+within the same FLIP bound of `water-ssr render --method dda --no-exact` (docs/web.md, "WebGL2").
 Exit status 0 when every check passes; a one-line reason per failure otherwise.
 """
 
@@ -47,6 +51,17 @@ CHROMIUM_FLAGS = [
     "--enable-unsafe-swiftshader",
     "--use-gl=angle",
     "--use-angle=swiftshader",
+]
+
+# The same Chromium without the flags that give it a WebGPU adapter: navigator.gpu is there,
+# but requestAdapter() gives none (as in Chromium on Linux by default), and WebGL2 is ANGLE on
+# SwiftShader. The page must fall back to WebGL2.
+WEBGL2_FLAGS = [
+    "--headless=new",
+    "--no-sandbox",
+    "--use-gl=angle",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
 ]
 
 # Runs before the page's own scripts: every console.error, uncaught exception and unhandled
@@ -89,9 +104,9 @@ def serve(site):
 class WebDriver:
     """The few W3C WebDriver calls the test needs, over chromedriver's HTTP interface."""
 
-    def __init__(self, chromedriver, chromium, width, height, log_dir):
+    def __init__(self, chromedriver, chromium, width, height, log_dir, flags=CHROMIUM_FLAGS, log_name="chromedriver.log"):
         self.port = free_port()
-        self.log = open(os.path.join(log_dir, "chromedriver.log"), "w")
+        self.log = open(os.path.join(log_dir, log_name), "w")
         self.process = subprocess.Popen([chromedriver, f"--port={self.port}"], stdout=self.log, stderr=subprocess.STDOUT)
         self.base = f"http://127.0.0.1:{self.port}"
         for _ in range(100):
@@ -104,7 +119,7 @@ class WebDriver:
             raise Failure("chromedriver did not start")
         caps = {
             "browserName": "chrome",
-            "goog:chromeOptions": {"binary": chromium, "args": CHROMIUM_FLAGS + [f"--window-size={width + 200},{height + 200}"]},
+            "goog:chromeOptions": {"binary": chromium, "args": flags + [f"--window-size={width + 200},{height + 200}"]},
             "goog:loggingPrefs": {"browser": "ALL"},
         }
         self.session = self.call("POST", "/session", {"capabilities": {"alwaysMatch": caps}})["sessionId"]
@@ -197,6 +212,86 @@ def f32_time(start, frames):
     return repr(t)
 
 
+def page_screenshot(driver, base, t, path):
+    """Loads the page with its panel at 960x540 (3 frames from `t`) and saves its screenshot."""
+    driver.open(f"{base}?frames=3&time={t}&width=960&height=540")
+    wait_for(driver, "the page with its panel", lambda s: s.get("state") == "done", 180)
+    time.sleep(0.5)
+    driver.screenshot(driver.element("#water-ssr"), path)
+
+
+def console_errors(driver):
+    """Console errors, uncaught exceptions and unhandled rejections so far, and the browser
+    log's warnings."""
+    errors = driver.run("return window.__errors;") or []
+    logs = driver.browser_log()
+    severe = [e.get("message", "") for e in logs if e.get("level") == "SEVERE"]
+    warnings = [e.get("message", "") for e in logs if e.get("level") == "WARNING"]
+    return errors + severe, warnings
+
+
+def flip_against_native(a, water_ssr, flip, shot, name, extra):
+    """Renders the page's view natively (the default camera, the page's size, the time of its
+    last frame) with `extra` options; returns the command and the mean FLIP against `shot`."""
+    t = f32_time(a.time, a.frames)
+    native = os.path.join(a.out, name)
+    cmd = [water_ssr, "render", "--width", str(a.width), "--height", str(a.height), "--time", t, "--out", native, "--force", *extra]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    mean_flip = float(subprocess.run([flip, native, shot], check=True, capture_output=True, text=True).stdout)
+    return " ".join(["water-ssr"] + cmd[1:]), mean_flip
+
+
+def webgl2_run(a, base, water_ssr, flip, failures):
+    """The page in a Chromium without WebGPU: it must run on WebGL2 with what works there."""
+    report = {"flags": WEBGL2_FLAGS}
+    driver = WebDriver(a.chromedriver, a.chromium, max(a.width, 960), max(a.height, 540), a.out, WEBGL2_FLAGS, "chromedriver-webgl2.log")
+    try:
+        driver.cdp("Page.addScriptToEvaluateOnNewDocument", {"source": RECORD_ERRORS})
+        driver.open(f"{base}?frames={a.frames}&time={a.time}&width={a.width}&height={a.height}&hide_panel=1")
+        state = wait_for(driver, f"WebGL2: {a.frames} frames drawn", lambda s: s.get("state") == "done", 180)
+        report["page_state"] = state
+        report["navigator_gpu"] = driver.run_async(
+            "const done = arguments[arguments.length - 1];"
+            "if (!navigator.gpu) { done('navigator.gpu undefined'); } else { navigator.gpu.requestAdapter().then(a => done(a ? 'an adapter' : 'no adapter'), e => done('error: ' + e)); }"
+        )
+        adapter = state.get("adapter", "")
+        print(f"WebGL2: adapter {adapter} (WebGPU: {report['navigator_gpu']}); methods {state.get('methods')}, notes {state.get('notes')}")
+        if report["navigator_gpu"] == "an adapter":
+            failures.append("WebGL2 run: the browser has a WebGPU adapter, so WebGL2 is not tested")
+        if not adapter.endswith("(Gl)"):
+            failures.append(f"WebGL2 run: the adapter is not wgpu's WebGL2 (Gl) backend: {adapter!r}")
+        if state.get("frames") != a.frames:
+            failures.append(f"WebGL2 run: {state.get('frames')} frames presented, {a.frames} asked for")
+        if state.get("validationErrors"):
+            failures.append(f"WebGL2 run: {state['validationErrors']} wgpu validation error(s)")
+        if state.get("compute") or state.get("methods") != ["linear", "dda"] or state.get("method") != "dda":
+            failures.append(f"WebGL2 run: expected no compute, methods linear and dda, dda traced: {state.get('compute')}, {state.get('methods')}, {state.get('method')}")
+        notes = state.get("notes") or []
+        if not any("Hi-Z" in n and "WebGL2" in n for n in notes):
+            failures.append(f"WebGL2 run: the panel does not say that Hi-Z is off and why: {notes}")
+        shot = os.path.join(a.out, "webgl2.png")
+        driver.screenshot(driver.element("#water-ssr"), shot)
+        # What the page draws there: dda (the panel's method without Hi-Z), no exact test.
+        report["native_command"], mean_flip = flip_against_native(a, water_ssr, flip, shot, "native-dda.png", ["--method", "dda", "--no-exact"])
+        report["mean_flip"] = mean_flip
+        print(f"WebGL2: mean FLIP against `{report['native_command']}`: {mean_flip:.4f} (bound {a.flip_bound})")
+        if not mean_flip <= a.flip_bound:
+            failures.append(f"WebGL2 run: mean FLIP {mean_flip:.4f} against the native render is over {a.flip_bound}")
+        if a.webgl2_page_screenshot_to:
+            page_screenshot(driver, base, a.time, a.webgl2_page_screenshot_to)
+        errors, warnings = console_errors(driver)
+        report["console_errors"], report["console_warnings"] = errors, warnings
+        for w in warnings:
+            print(f"WebGL2 console warning: {w}")
+        for e in errors:
+            failures.append(f"WebGL2 run: console error: {e}")
+    except Failure as e:
+        failures.append(f"WebGL2 run: {e}")
+    finally:
+        driver.close()
+    return report
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--site", default=os.path.join(ROOT, "target-web", "site"), help="the built page (scripts/web.sh build)")
@@ -210,6 +305,7 @@ def main():
     p.add_argument("--chromedriver", default=shutil.which("chromedriver") or "/usr/bin/chromedriver")
     p.add_argument("--screenshot-to", help="also copy the canvas's screenshot (no panel) here")
     p.add_argument("--page-screenshot-to", help="also load the page with its panel at 960x540 and save its screenshot here (docs/web.md's)")
+    p.add_argument("--webgl2-page-screenshot-to", help="the same on WebGL2 (docs/web.md's second image)")
     a = p.parse_args()
 
     started = time.time()
@@ -258,14 +354,8 @@ def main():
 
         # The native render of the same view: same camera (the default), size and time; the
         # exact hit test off where the browser has no primitive index, as the page has it.
-        t = f32_time(a.time, a.frames)
-        native = os.path.join(a.out, "native.png")
-        cmd = [water_ssr, "render", "--width", str(a.width), "--height", str(a.height), "--time", t, "--out", native, "--force"]
-        if not state.get("primitiveIndex"):
-            cmd.append("--no-exact")
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        mean_flip = float(subprocess.run([flip, native, shot], check=True, capture_output=True, text=True).stdout)
-        report["native_command"] = " ".join(["water-ssr"] + cmd[1:])
+        extra = [] if state.get("primitiveIndex") else ["--no-exact"]
+        report["native_command"], mean_flip = flip_against_native(a, water_ssr, flip, shot, "native.png", extra)
         report["mean_flip"] = mean_flip
         print(f"mean FLIP against `{report['native_command']}`: {mean_flip:.4f} (bound {a.flip_bound})")
         if not mean_flip <= a.flip_bound:
@@ -312,15 +402,12 @@ def main():
         state = wait_for(driver, "the dropped model", lambda s: (s.get("model") or "").startswith("model tetra.obj"), 60)
         report["good_model"] = state.get("model")
 
-        errors = driver.run("return window.__errors;") or []
-        logs = driver.browser_log()
-        severe = [e.get("message", "") for e in logs if e.get("level") == "SEVERE"]
-        warnings = [e.get("message", "") for e in logs if e.get("level") == "WARNING"]
-        report["console_errors"] = errors + severe
+        errors, warnings = console_errors(driver)
+        report["console_errors"] = errors
         report["console_warnings"] = warnings
         for w in warnings:
             print(f"console warning: {w}")
-        for e in errors + severe:
+        for e in errors:
             failures.append(f"console error: {e}")
 
         # A bad address is explained in the page (and, as an error, in the console).
@@ -331,14 +418,14 @@ def main():
         if "--frames must be at least 1" not in message:
             failures.append(f"a bad URL query is not explained in the page: {message!r}")
         if a.page_screenshot_to:
-            driver.open(f"{base}?frames=3&time={a.time}&width=960&height=540")
-            wait_for(driver, "the page with its panel", lambda s: s.get("state") == "done", 180)
-            time.sleep(0.5)
-            driver.screenshot(driver.element("#water-ssr"), a.page_screenshot_to)
+            page_screenshot(driver, base, a.time, a.page_screenshot_to)
     except Failure as e:
         failures.append(str(e))
     finally:
         driver.close()
+    try:
+        report["webgl2"] = webgl2_run(a, base, water_ssr, flip, failures)
+    finally:
         server.shutdown()
 
     report["seconds"] = round(time.time() - started, 1)

@@ -118,7 +118,13 @@ impl Viewer {
         let window =
             Arc::new(event_loop.create_window(attributes).map_err(|e| no_display(&format!("the window could not be created ({e})")))?);
         let display = Box::new(event_loop.owned_display_handle());
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(display));
+        #[cfg_attr(not(target_arch = "wasm32"), allow(unused_mut))]
+        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(display);
+        #[cfg(target_arch = "wasm32")]
+        if !crate::web::webgpu_usable() {
+            desc.backends.remove(wgpu::Backends::BROWSER_WEBGPU);
+        }
+        let instance = wgpu::Instance::new(desc);
         let surface = instance.create_surface(window.clone()).context("cannot create a GPU surface for the window")?;
         Ok(Opened { window, instance, surface })
     }

@@ -11,7 +11,7 @@
 //! The page reads `window.waterSsr` ([`PageState`]) and shows failures in its
 //! `#water-ssr-message` element; panics and `log` records go to the browser's console.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -76,6 +76,13 @@ thread_local! {
     static DROPPED: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
     /// The viewer's window, to wake it when a model is dropped.
     static WINDOW: RefCell<Option<Arc<Window>>> = const { RefCell::new(None) };
+    /// Whether the browser's WebGPU gives an adapter ([`start`] finds out).
+    static WEBGPU: Cell<bool> = const { Cell::new(true) };
+}
+
+/// Whether the viewer may take the browser's WebGPU; otherwise wgpu's WebGL2 backend.
+pub(crate) fn webgpu_usable() -> bool {
+    WEBGPU.with(Cell::get)
 }
 
 /// Sends panics to the console and the page, and `log` records at `level` or above to the
@@ -171,13 +178,26 @@ pub(crate) fn canvas_attributes(attributes: WindowAttributes, options: &ViewerOp
     Ok(attributes)
 }
 
-/// Starts the viewer in the page: returns at once, the browser runs the event loop.
-pub fn start(options: ViewerOptions, scene: ViewerScene) -> anyhow::Result<()> {
-    let event_loop = EventLoop::new().map_err(|e| anyhow::anyhow!("the browser's event loop could not start: {e}"))?;
-    let state = PageState { state: "starting", ..Default::default() };
+/// Starts the viewer in the page: returns at once; the browser then runs the event loop. The
+/// browser's WebGPU is taken where it gives an adapter, WebGL2 otherwise: a browser may have
+/// `navigator.gpu` and no adapter behind it (Chromium on Linux without its unsafe flag), which
+/// `wgpu::Instance::new` alone would pick.
+pub fn start(options: ViewerOptions, scene: ViewerScene) {
+    let mut state = PageState { state: "starting", ..Default::default() };
     publish(&state);
-    event_loop.spawn_app(WebApp { options, scene: Some(scene), pending: Rc::default(), viewer: None, done: false, state });
-    Ok(())
+    wasm_bindgen_futures::spawn_local(async move {
+        let webgpu = wgpu::util::is_browser_webgpu_supported().await;
+        if !webgpu {
+            log::info!("no WebGPU adapter in this browser: drawing with WebGL2");
+        }
+        WEBGPU.with(|w| w.set(webgpu));
+        match EventLoop::new() {
+            Ok(event_loop) => {
+                event_loop.spawn_app(WebApp { options, scene: Some(scene), pending: Rc::default(), viewer: None, done: false, state })
+            }
+            Err(e) => fail(&mut state, &anyhow::anyhow!("the browser's event loop could not start: {e}")),
+        }
+    });
 }
 
 /// The page's event loop handler.
@@ -339,9 +359,4 @@ pub fn query_pairs() -> Vec<(String, String)> {
         pairs.push((k, v));
     }
     pairs
-}
-
-/// Whether the browser offers WebGPU at all (`navigator.gpu`).
-pub fn has_webgpu() -> bool {
-    web_sys::window().is_some_and(|w| js_sys::Reflect::get(&w.navigator(), &"gpu".into()).is_ok_and(|g| !g.is_undefined() && !g.is_null()))
 }

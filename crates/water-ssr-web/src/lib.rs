@@ -1,6 +1,8 @@
 //! The water-ssr viewer in a web page: the same `water-ssr-viewer` as `water-ssr view`,
-//! compiled for `wasm32-unknown-unknown` and run on the browser's WebGPU. `scripts/web.sh`
-//! builds it, runs `wasm-bindgen --target web` and serves the page; `docs/web.md` says how.
+//! compiled for `wasm32-unknown-unknown` and run on the browser's WebGPU, or on WebGL2 where
+//! the browser has no WebGPU (without Hi-Z and the exact hit test, which need compute and
+//! storage buffers; the panel says so). `scripts/web.sh` builds it, runs
+//! `wasm-bindgen --target web` and serves the page; `docs/web.md` says how.
 //!
 //! The page's URL query sets what `water-ssr view`'s options set, under the same names with
 //! `_` for `-` ([`parse_query`]): `?frames=30&time=2&width=640&height=360&hide_panel=1` draws
@@ -99,23 +101,13 @@ mod page {
             }
         };
         web::init(options.log);
-        if !web::has_webgpu() {
-            let message = "water-ssr needs WebGPU, which this browser does not offer (navigator.gpu is missing). \
-                           No WebGL2 fallback is built: the Hi-Z pyramid is a compute pass, which WebGL2 lacks \
-                           (docs/web.md).";
-            log::error!("{message}");
-            web::show_message(message);
-            return;
-        }
         let spec = water_ssr_viewer::ViewerScene {
             scene: water_ssr::Scene::default(),
             camera: water_ssr::Camera::default(),
             ssr: water_ssr::SsrSettings::default(),
         };
-        if let Err(e) = web::start(options.viewer, spec) {
-            log::error!("water-ssr: {e:#}");
-            web::show_message(&format!("water-ssr: {e:#}"));
-        }
+        // WebGPU where the browser gives an adapter, WebGL2 otherwise (docs/web.md, "WebGL2").
+        web::start(options.viewer, spec);
     }
 
     /// A model file dropped on the page: its name and bytes. The page's script calls this.
