@@ -118,7 +118,13 @@ impl Viewer {
         let window =
             Arc::new(event_loop.create_window(attributes).map_err(|e| no_display(&format!("the window could not be created ({e})")))?);
         let display = Box::new(event_loop.owned_display_handle());
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(display));
+        #[cfg_attr(not(target_arch = "wasm32"), allow(unused_mut))]
+        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(display);
+        #[cfg(target_arch = "wasm32")]
+        if !crate::web::webgpu_usable() {
+            desc.backends.remove(wgpu::Backends::BROWSER_WEBGPU);
+        }
+        let instance = wgpu::Instance::new(desc);
         let surface = instance.create_surface(window.clone()).context("cannot create a GPU surface for the window")?;
         Ok(Opened { window, instance, surface })
     }
@@ -127,7 +133,10 @@ impl Viewer {
     /// browser hands out the GPU asynchronously; natively it is run with `pollster`.
     pub async fn new(opened: Opened, args: ViewerOptions, resolved: ViewerScene) -> anyhow::Result<Self> {
         let Opened { window, instance, surface } = opened;
-        let ctx = GpuContext::with_instance_async(instance, Some(&surface)).await.context("cannot start the GPU")?;
+        let ctx = GpuContext::with_instance_limits_async(instance, Some(&surface), water_ssr::LimitsRequest::from_env())
+            .await
+            .context("cannot start the GPU")?;
+        let capabilities = ctx.capabilities();
         log_adapter(&ctx);
         let lost = watch_device_loss(&ctx.device);
         let surface = WindowSurface::new(&ctx, window.clone(), surface, !args.no_vsync)?;
@@ -144,8 +153,14 @@ impl Viewer {
         );
         let egui_renderer = egui_wgpu::Renderer::new(&ctx.device, surface.format(), egui_wgpu::RendererOptions::default());
 
-        let ViewerScene { scene, camera, ssr } = resolved;
+        let ViewerScene { scene, camera, mut ssr } = resolved;
+        if let Err(e) = capabilities.check_method(ssr.method) {
+            // The panel then offers only the methods that run, and says why.
+            log::info!("{e}; tracing with dda instead");
+            ssr.method = water_ssr::TraceMethod::Dda;
+        }
         let mut panel = PanelState::new(&scene, ssr.clone(), camera.fov_y_deg);
+        panel.methods = capabilities.methods();
         panel.time = args.time;
         panel.paused = args.paused;
         panel.view = args.debug_view;
@@ -166,7 +181,7 @@ impl Viewer {
             stats: args.stats,
             lose_device_after: args.lose_device_after,
         };
-        let notes = crate::panel::capability_notes(ctx.device.features());
+        let notes = crate::panel::capability_notes(&capabilities);
         Ok(Self {
             surface,
             egui_renderer,
