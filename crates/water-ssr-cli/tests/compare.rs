@@ -47,7 +47,10 @@ fn number(row: &Value, key: &str) -> f64 {
 /// tilt the rays. Since the fallback answers only what the screen cannot (docs/method.md, "The
 /// planar fallback"), `top-down`'s `hiz+planar` row at this size fell from (0.932, 0.047,
 /// 0.046, 0.201): the hull's side is a pixel wide or less here, the camera holds it, and the
-/// trace's own misses of it are left unfilled; at 640x360 the issue's bound holds (below).
+/// trace's own misses of it are left unfilled. Since the probe answers only where its texels
+/// are wholly covered, it fell again from (0.879, 0.046, 0.100, 0.280), trading the false
+/// hits of its outline for misses: little here is wholly covered. At 640x360 the issue's
+/// bounds hold (below).
 const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("calm", "linear", 0.919, 0.072, 0.032, 0.186),
     ("calm", "linear+validation", 0.918, 0.032, 0.059, 0.168),
@@ -59,7 +62,7 @@ const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("top-down", "hiz", 0.612, 0.006, 0.386, 0.362),
     ("calm", "hiz+planar", 1.000, 0.000, 0.000, 0.005),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.879, 0.046, 0.100, 0.280),
+    ("top-down", "hiz+planar", 0.812, 0.005, 0.185, 0.313),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -130,24 +133,26 @@ fn compare_on_calm_and_top_down() {
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map). Judged at the issue's size, 640x360, where the
-    // hull's side owns pixels. Measured: Hi-Z alone misses 13.5% with 0.2% false; with the
-    // fallback 1.8% and 1.8%, 176 of 208 unavoidable misses filled, 13 pixels made wrong. The
-    // issue's target, no more false hits than Hi-Z alone, is not met: the probe's outline is a
-    // pixel wide of the truth where it fills (docs/method.md).
+    // hull's side owns pixels, beside Hi-Z alone. Measured: Hi-Z alone misses 13.5% with 0.2%
+    // false; with the fallback 3.2% and 0.3% (two contact pixels placed 0.2 m off), 165 of
+    // 208 unavoidable misses filled, 5 pixels made wrong (docs/method.md).
     let large = dir.join("top-down-640.json");
-    let args = ["--suite", "top-down", "--method", "hiz+planar", "--width", "640", "--height", "360", "--json"];
+    let args = ["--suite", "top-down", "--method", "hiz,hiz+planar", "--width", "640", "--height", "360", "--json"];
     let out = compare(&[&args[..], &[large.to_str().unwrap()]].concat());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let large: Vec<Value> = serde_json::from_slice(&std::fs::read(&large).unwrap()).unwrap();
-    let filled = &large[0];
+    let (alone, filled) = (&large[0], &large[1]);
+    assert_eq!((&alone["method"], &filled["method"]), (&Value::from("hiz"), &Value::from("hiz+planar")));
     let missed = number(filled, "missed_hit_rate");
-    eprintln!("top-down 640x360 hiz+planar: missed {missed:.3}, false {:.3}, {}", number(filled, "false_hit_rate"), filled["fallback"]);
+    let (false_alone, false_filled) = (number(alone, "false_hit_rate"), number(filled, "false_hit_rate"));
+    eprintln!("top-down 640x360 hiz+planar: missed {missed:.3}, false {false_filled:.3} (hiz {false_alone:.3}), {}", filled["fallback"]);
     assert!(missed <= 0.05, "top-down with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
-    assert!(number(filled, "false_hit_rate") <= 0.018 + MARGIN, "top-down with the planar fallback: false hits {filled}");
+    // The issue asks for no more false hits than Hi-Z alone; 0.005 is 8 of the 1600 hits.
+    assert!(false_filled <= false_alone + 0.005, "top-down with the planar fallback: false hits {false_filled:.3}, hiz {false_alone:.3}");
     let effect = &filled["fallback"];
     let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
     assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");
-    assert!(wrong <= 0.1 * fills, "top-down: {wrong} pixels made wrong for {fills} filled");
+    assert!(wrong <= 0.05 * fills, "top-down: {wrong} pixels made wrong for {fills} filled");
     assert!(row("top-down", "hiz").get("fallback").is_none(), "no fallback figures without a fallback");
     // Hi-Z's fetches against the seed's march, at the seed's defaults.
     let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));

@@ -73,10 +73,9 @@ fn probe_stored_depth(uv: vec2<f32>) -> f32 {
     return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
 }
 
-// How far the ray's sample at `x` lies behind the probe's surface there (negative: in
-// front); a huge negative number off the probe.
-fn probe_gap(x: vec3<f32>) -> f32 {
-    let s = probe_project(x);
+// How far a ray's sample, `s` = probe_project(its point), lies behind the probe's surface
+// there (negative: in front); a huge negative number off the probe.
+fn probe_gap(s: vec3<f32>) -> f32 {
     if !inside_unit_square(s.xy) || s.z <= 0.0 {
         return -1e30;
     }
@@ -98,53 +97,77 @@ fn probe_sample(uv: vec2<f32>) -> vec4<f32> {
     return textureSampleLevel(probe_color, linear_sampler, probe_safe_uv(uv), 0.0);
 }
 
+// Where one ray stands in `probe_along_ray`'s loop.
+const PROBE_DONE: u32 = 0u;
+const PROBE_MARCHING: u32 = 1u;
+const PROBE_BISECTING: u32 = 2u;
+
 // The probe along the reflected ray from water point `p` in unit direction `r`.
-fn probe_along_ray(p: vec3<f32>, r: vec3<f32>) -> ProbeHit {
+//
+// The march and the bisection share one loop, one probe-depth fetch an iteration. Rays that
+// miss the box, or that a full reflection from the trace leaves nothing to fill (`wanted`
+// false), end before the first fetch. On llvmpipe only a loop skips lanes that are done: the
+// code of an `if` runs for every pixel, masked, so a bisection after the march cost every
+// water pixel its fetches, wanted or not (measured: the water shading pass 92 ms with the
+// lookup, 30 ms without, at 1280x720).
+fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
     var out = ProbeHit(vec4<f32>(0.0), 0.0);
     let m = vec3<f32>(1.0, -1.0, 1.0);
     let o = p * m;
     let d = r * m;
     let span = probe_box_span(o, d);
-    if span.x >= span.y {
-        return out;
-    }
     let steps = max(u32(probe.box_max.w), 1u);
     let dt = (span.y - span.x) / f32(steps);
     // A ray counts as meeting the surface when it is behind it by at most the thickness or
     // the step's own length, whichever is larger.
     let thickness = max(probe.params.y, dt);
+    // The last sample in front of the surface and the first behind it, and how far behind.
     var before = span.x;
-    var t = span.x;
-    var found = false;
-    for (var i = 0u; i <= steps; i++) {
-        t = span.x + f32(i) * dt;
-        let gap = probe_gap(o + t * d);
-        if gap >= 0.0 && gap <= thickness {
-            found = true;
+    var behind = span.x;
+    var behind_gap = 0.0;
+    var behind_uv = vec2<f32>(0.0);
+    var state = select(PROBE_DONE, PROBE_MARCHING, wanted && span.x < span.y);
+    var step = 0u;
+    var halvings = 0u;
+    var crossed = false;
+    loop {
+        if state == PROBE_DONE {
             break;
         }
-        before = t;
-    }
-    if !found {
-        return out;
-    }
-    // Bisect between the last sample in front and the first behind.
-    var behind = t;
-    for (var i = 0u; i < PROBE_BISECTIONS; i++) {
-        let mid = 0.5 * (before + behind);
-        if probe_gap(o + mid * d) >= 0.0 {
-            behind = mid;
+        let marching = state == PROBE_MARCHING;
+        let t = select(0.5 * (before + behind), span.x + f32(step) * dt, marching);
+        let s = probe_project(o + t * d);
+        let gap = probe_gap(s);
+        if marching {
+            if gap >= 0.0 && gap <= thickness {
+                crossed = true;
+                behind = t;
+                behind_gap = gap;
+                behind_uv = s.xy;
+                state = select(PROBE_DONE, PROBE_BISECTING, PROBE_BISECTIONS > 0u);
+            } else {
+                before = t;
+                step += 1u;
+                state = select(PROBE_DONE, PROBE_MARCHING, step <= steps);
+            }
         } else {
-            before = mid;
+            if gap >= 0.0 {
+                behind = t;
+                behind_gap = gap;
+                behind_uv = s.xy;
+            } else {
+                before = t;
+            }
+            halvings += 1u;
+            state = select(PROBE_DONE, PROBE_BISECTING, halvings < PROBE_BISECTIONS);
         }
     }
     // A true crossing converges onto the surface; a ray that passed behind an edge converges
     // onto the depth step there and stays far behind it.
-    if probe_gap(o + behind * d) > PROBE_CROSSING_GAP {
+    if !crossed || behind_gap > PROBE_CROSSING_GAP {
         return out;
     }
-    let s = probe_project(o + behind * d);
-    out.color = probe_sample(s.xy);
+    out.color = probe_sample(behind_uv);
     out.distance = behind;
     return out;
 }
@@ -169,11 +192,12 @@ fn probe_offset(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
     return out;
 }
 
-// The probe's answer for the water at `p` (normal `n`, reflected ray `r`, seen from `eye`).
-fn probe_reflection(p: vec3<f32>, n: vec3<f32>, r: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
+// The probe's answer for the water at `p` (normal `n`, reflected ray `r`, seen from `eye`);
+// nothing where it is not `wanted` (the ray lookup skips its work there).
+fn probe_reflection(p: vec3<f32>, n: vec3<f32>, r: vec3<f32>, eye: vec3<f32>, wanted: bool) -> ProbeHit {
     if u32(probe.params.x) == PROBE_LOOKUP_OFFSET {
         return probe_offset(p, n, eye);
     }
-    return probe_along_ray(p, r);
+    return probe_along_ray(p, r, wanted);
 }
 

@@ -35,6 +35,13 @@
 // normal this close to straight up, is flat: the planar probe is its exact mirror image.
 const FLAT_WATER: f32 = 1e-4;
 
+// Off flat water and beside the trace, the probe answers only where its filtered coverage
+// is at least this, its texels covered all round the lookup: its outline is a texel coarser
+// than the screen's and seen from the mirrored eye, and where it was partly covered its
+// answer was wrong more often than right (measured over `compare --suite all`: 22 false hits
+// against 14 right fills; docs/method.md, "The planar fallback").
+const PROBE_FULL_COVERAGE: f32 = 0.999;
+
 struct Shaded {
     color: vec3<f32>,
     // rgb: the reflected colour (SSR, then the probe under what SSR leaves) premultiplied by
@@ -79,17 +86,16 @@ fn seen_from_water(color: vec4<f32>, uv: vec2<f32>, r: vec3<f32>) -> vec4<f32> {
 }
 
 // Linear view distance of the scene's surface at `texel` (the far plane where it is empty).
+// The projection is a perspective one (camera.rs): its depth is a + b / distance, so the
+// inverse needs two of its entries, not the inverse matrix.
 fn scene_distance(texel: vec2<i32>) -> f32 {
-    let size = vec2<f32>(textureDimensions(scene_depth));
-    let uv = (vec2<f32>(texel) + 0.5) / size;
-    return -view_z_from_depth(camera.inv_proj, uv, load_depth(scene_depth, texel));
+    return camera.proj[3].z / (load_depth(scene_depth, texel) + camera.proj[2].z);
 }
 
-// Whether the camera sees the point `x` from the side the reflected ray `r` meets it: then
-// the trace had it on screen, and the probe, a single-layer depth image seen from elsewhere,
-// has nothing to add there. Off screen, hidden behind nearer geometry, seen from its other
-// side, or just past an edge seen from the side the ray does not meet, the point is the
-// probe's to answer.
+// Whether the camera sees the point `x` that the reflected ray `r` meets: then the trace had
+// it on screen, and the probe, a single depth layer seen from elsewhere, has nothing to add
+// there. Off screen, hidden behind nearer geometry, or just past an edge the camera sees from
+// the side the ray does not meet, the point is the probe's to answer.
 fn trace_could_see(x: vec3<f32>, r: vec3<f32>) -> bool {
     let clip = camera.view_proj * vec4<f32>(x, 1.0);
     let uv = uv_from_ndc(clip.xy / clip.w);
@@ -104,18 +110,21 @@ fn trace_could_see(x: vec3<f32>, r: vec3<f32>) -> bool {
     if seen < clip.w - tolerance {
         return false;
     }
-    if seen <= clip.w + tolerance {
-        // Strictly: the normal target's interpolated normals lean at hard edges, and where the
-        // hull's sheet is seen from inside at the depth of the outside the ray meets (from
-        // above), a lenient test would keep the probe from what only it can answer.
-        return dot(textureLoad(scene_normal, texel, 0).xyz, r) < 0.0;
-    }
-    // The camera sees past the point. Next to an edge that the camera sees from the side the
-    // ray does not (the rim of the hull's sheet, from above), the point can lie on a face
-    // beyond it too steep to own a pixel: the probe's. Next to a silhouette seen from the
-    // ray's side, or nothing, the trace had what there is and found the ray passing it.
+    // Where the camera sees the point itself, the trace could see it. Which side it sees is
+    // left alone: the normal target's interpolated normals lean at silhouettes, and there
+    // the probe's outline, a texel off, added false hits (measured, `compare --suite all`:
+    // 21 of the 24 pixels the probe answered so on `top-down` wrong, all 11 on `gentle`;
+    // docs/method.md, "The planar fallback").
+    //
+    // Where the camera sees past the point: next to an edge that the camera sees from the
+    // side the ray does not (the rim of the hull's sheet, from above), the point can lie on a
+    // face beyond it too steep to own a pixel: the probe's. Next to a silhouette seen from
+    // the ray's side, or nothing, the trace had what there is and found the ray passing it.
+    // The neighbours are searched only there, and the count is not a constant: a loop of a
+    // known count is unrolled, and llvmpipe runs every pixel through unrolled code, masked.
+    let searched = select(0, 9, seen > clip.w + tolerance);
     let last = vec2<i32>(textureDimensions(scene_depth)) - 1;
-    for (var k = 0; k < 9; k++) {
+    for (var k = 0; k < searched; k++) {
         let at = clamp(texel + vec2<i32>(k % 3 - 1, k / 3 - 1), vec2<i32>(0), last);
         if scene_distance(at) <= clip.w + tolerance && dot(textureLoad(scene_normal, at, 0).xyz, r) >= 0.0 {
             return false;
@@ -143,13 +152,10 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
         out.aux.y = hit.w;
     }
     // The probe fills what the trace leaves: a miss, a doubtful hit, a hit's partial coverage
-    // (nothing where the trace's weight is 1). The test is on the uniform alone: with a
-    // per-pixel condition around the lookup's loop, llvmpipe (LLVM 15) crashed compiling or
-    // running the shader. PROBE_COMPILED (generated, one pipeline each way) compiles the
-    // lookup out when the fallback is off: under the uniform test alone it still doubled the
-    // pass on llvmpipe.
+    // (nothing where the trace's weight is 1, and the ray lookup does no work there).
+    // PROBE_COMPILED (generated, one pipeline each way) compiles the lookup out when the
+    // fallback is off: under the uniform test alone it still doubled the pass on llvmpipe.
     if PROBE_COMPILED && probe_on() {
-        var p = probe_reflection(world, n, r, camera.eye.xyz);
         // On flat water the probe is the exact mirror image, each pixel's reflected ray
         // sampled where it meets the boat and shaded as seen along it; the trace only
         // resamples the screen. Elsewhere the probe is a single depth layer seen from the
@@ -157,7 +163,11 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
         let flat = abs(world.y) < FLAT_WATER && n.y > 1.0 - FLAT_WATER;
         if flat {
             out.reflection = vec4<f32>(0.0);
-        } else if water.hits.w > 0.5 && p.color.a > 0.0 && trace_could_see(world + r * p.distance, r) {
+        }
+        var p = probe_reflection(world, n, r, camera.eye.xyz, out.reflection.a < 1.0);
+        // With the trace on (`water.hits.w`), what it could see is its own to answer.
+        let doubtful = p.color.a < PROBE_FULL_COVERAGE || trace_could_see(world + r * p.distance, r);
+        if !flat && water.hits.w > 0.5 && doubtful {
             p.color = vec4<f32>(0.0);
         }
         let share = (1.0 - out.reflection.a) * p.color.a;
