@@ -182,14 +182,15 @@ fn exact_upsampled(texel: vec2<i32>, world: vec3<f32>, blend: vec4<f32>) -> Trac
         return Traced(blend, 0.0);
     }
     let start = ray_start(texel, world);
-    let e = exact_hit(start.origin, start.dir, texel_at(blend.xy));
+    let ray = exact_ray(start.origin, start.dir);
+    let e = exact_hit(ray, texel_at(blend.xy), true);
     if !e.known {
         return Traced(blend, f32(e.fetches));
     }
     if !e.found {
         return Traced(vec4<f32>(0.0, 0.0, -1.0, 0.0), f32(e.fetches));
     }
-    return Traced(vec4<f32>(exact_hit_uv(start.origin, start.dir, e), blend.z, e.distance), f32(e.fetches));
+    return Traced(vec4<f32>(exact_hit_uv(ray, e), blend.z, e.distance), f32(e.fetches));
 }
 
 // The marked pixels, traced at full resolution. Their fetches are the retrace's alone: the

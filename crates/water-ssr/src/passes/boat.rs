@@ -310,7 +310,7 @@ impl BoatPass {
     }
 
     /// What the trace's exact hit test reads of the boat: its vertex, index and neighbour
-    /// buffers and the uniform whose first 64 bytes are the object-to-world matrix; `None`
+    /// buffers and the uniform that starts with its placement (`model`, `normal_model`); `None`
     /// without a mesh, or on a device without storage buffers (WebGL2).
     pub fn triangles(&self) -> Option<TriangleBuffers<'_>> {
         let mesh = self.mesh.as_ref()?;
@@ -318,7 +318,11 @@ impl BoatPass {
             vertices: &mesh.vertices,
             indices: &mesh.indices,
             neighbours: mesh.neighbours.as_ref()?,
-            model: wgpu::BufferBinding { buffer: &self.boat, offset: 0, size: std::num::NonZeroU64::new(64) },
+            model: wgpu::BufferBinding {
+                buffer: &self.boat,
+                offset: 0,
+                size: std::num::NonZeroU64::new(crate::passes::ssr::PLACEMENT_BYTES),
+            },
         })
     }
 

@@ -57,6 +57,9 @@ pub struct SsrInputs<'a> {
     pub triangles: Option<SceneTriangles<'a>>,
 }
 
+/// Bytes of [`TriangleBuffers::model`]: two `mat4x4<f32>`.
+pub const PLACEMENT_BYTES: u64 = 128;
+
 /// A mesh's triangles as the exact hit test reads them (`docs/method.md`, "Exact hits").
 #[derive(Clone)]
 pub struct TriangleBuffers<'a> {
@@ -66,7 +69,8 @@ pub struct TriangleBuffers<'a> {
     pub indices: &'a wgpu::Buffer,
     /// Three `u32` per triangle, [`crate::scene::Mesh::triangle_neighbours`]; `STORAGE` usage.
     pub neighbours: &'a wgpu::Buffer,
-    /// A 64-byte uniform range holding the object-to-world matrix (column-major `mat4x4<f32>`).
+    /// A [`PLACEMENT_BYTES`] uniform range: the object-to-world matrix, then its inverse
+    /// transpose (column-major `mat4x4<f32>` each), as [`crate::uniforms::BoatUniform`] starts.
     pub model: wgpu::BufferBinding<'a>,
 }
 
@@ -486,14 +490,14 @@ struct NoTriangles {
 
 impl NoTriangles {
     fn new(device: &wgpu::Device, storage: bool) -> Self {
-        let buffer = |label: &str, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: 64, usage, mapped_at_creation: false })
+        let buffer = |label: &str, size, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false })
         };
         Self {
             // Textures are created zeroed.
             ids: texel_view(device, "SsrPass::no_triangle_ids", crate::targets::TRIANGLE_FORMAT, wgpu::TextureUsages::empty()),
-            buffer: storage.then(|| buffer("SsrPass::no_triangles", wgpu::BufferUsages::STORAGE)),
-            model: buffer("SsrPass::no_triangles_model", wgpu::BufferUsages::UNIFORM),
+            buffer: storage.then(|| buffer("SsrPass::no_triangles", 64, wgpu::BufferUsages::STORAGE)),
+            model: buffer("SsrPass::no_triangles_model", PLACEMENT_BYTES, wgpu::BufferUsages::UNIFORM),
         }
     }
 }
