@@ -78,7 +78,7 @@ pub struct SsrArgs {
     /// dda/hiz: assumed surface thickness in metres [default: 0.8].
     #[arg(long, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
-    /// dda (and hiz's rays toward the eye): pixels per step, 1..64 [default: 1].
+    /// dda: pixels per step, 1..64 [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     pub stride: Option<u32>,
     /// dda: per-pixel start jitter, fraction of the stride, 0..1 [default: 0].

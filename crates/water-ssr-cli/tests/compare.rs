@@ -40,8 +40,8 @@ fn number(row: &Value, key: &str) -> f64 {
 
 /// Figures measured at 256x144 on lavapipe (llvmpipe, LLVM 15) by this test's run, on the
 /// projected water mesh: `(case, method, IoU, false-hit rate, missed-hit rate, FLIP over hit
-/// pixels)`. From above every reflected ray comes toward the eye, and Hi-Z hands those to the
-/// DDA: the two rows of `top-down` agree. (`hiz+half` runs too; its cost is judged by the mirror test and in
+/// pixels)`. From above every reflected ray comes toward the eye, and Hi-Z walks those at its
+/// finest level, which the DDA's row on `top-down` is close to. (`hiz+half` runs too; its cost is judged by the mirror test and in
 /// `docs/quality.md`.) On flat water the planar probe alone is the exact mirror, and
 /// `hiz+planar` shows it; from above it is the peers' offset lookup, wrong wherever the waves
 /// tilt the rays. Since the fallback answers only what the screen cannot (docs/method.md, "The
@@ -59,10 +59,10 @@ const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("top-down", "linear", 0.705, 0.455, 0.162, 0.506),
     ("top-down", "linear+validation", 0.282, 0.220, 0.703, 0.462),
     ("top-down", "dda", 0.612, 0.006, 0.386, 0.362),
-    ("top-down", "hiz", 0.612, 0.006, 0.386, 0.362),
+    ("top-down", "hiz", 0.623, 0.006, 0.375, 0.352),
     ("calm", "hiz+planar", 1.000, 0.000, 0.000, 0.005),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.812, 0.005, 0.185, 0.313),
+    ("top-down", "hiz+planar", 0.831, 0.005, 0.166, 0.292),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -133,9 +133,9 @@ fn compare_on_calm_and_top_down() {
     assert!(seed_false >= 0.455 - MARGIN, "the seed's top-down false hits must show: {seed_false:.3}");
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map). Judged at the issue's size, 640x360, where the
-    // hull's side owns pixels, beside Hi-Z alone. Measured: Hi-Z alone misses 13.5% with 0.2%
-    // false; with the fallback 3.2% and 0.3% (two contact pixels placed 0.2 m off), 165 of
-    // 208 unavoidable misses filled, 5 pixels made wrong (docs/method.md).
+    // hull's side owns pixels, beside Hi-Z alone. Measured: Hi-Z alone misses 14.9% with 0.2%
+    // false; with the fallback 3.4% and 0.3% (two contact pixels placed 0.2 m off), 186 of
+    // 239 unavoidable misses filled, none made wrong (docs/method.md).
     let large = dir.join("top-down-640.json");
     let args = ["--suite", "top-down", "--method", "hiz,hiz+planar", "--width", "640", "--height", "360", "--json"];
     let out = compare(&[&args[..], &[large.to_str().unwrap()]].concat());

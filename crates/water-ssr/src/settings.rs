@@ -367,7 +367,7 @@ pub struct SsrSettings {
     /// the depth buffer, in metres. Range (0, 100]. A ray counts as hitting when it passes at
     /// most this far behind the surface; it also scales the confidence fade.
     pub thickness: f32,
-    /// [`TraceMethod::Dda`] (and Hi-Z's rays toward the eye, which the DDA traces): pixels
+    /// [`TraceMethod::Dda`]: pixels
     /// advanced per step along the major axis. Range 1..=64. Cost: fetches fall as 1/stride;
     /// a hit is refined pixel by pixel (at most `stride - 1` more fetches). The default, 1,
     /// samples every pixel: at 2, surfaces one pixel wide fall between the samples

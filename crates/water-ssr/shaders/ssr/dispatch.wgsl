@@ -2,11 +2,9 @@
 // module holds the three methods; `TRACE_METHOD`, a constant generated for each pipeline,
 // picks one, and the others are compiled out.
 //
-// Hi-Z traces rays that leave the eye; rays coming toward it (view-space z rising) are traced
-// by the screen-space DDA instead. A min-depth pyramid proves a cell empty only for a ray
-// behind nothing in it; a ray toward the eye that passes in front of a near texel and then
-// behind a farther one in the same coarse cell is skipped past it, which lost half the
-// reflection of the hull seen from above (docs/method.md, "Hi-Z").
+// Hi-Z traces every ray; those coming toward the eye (view-space z rising) it walks at the
+// finest level only (ssr/hiz.wgsl), where the DDA traced them before: on llvmpipe a branch to
+// the DDA cost every block its code, whichever way its rays went (docs/method.md, "Hi-Z").
 
 fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     switch TRACE_METHOD {
@@ -17,9 +15,6 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
             return dda_trace_ray(origin, dir, texel);
         }
         default: {
-            if dir.z > 0.0 {
-                return dda_trace_ray(origin, dir, texel);
-            }
             return hiz_trace_ray(origin, dir, texel);
         }
     }
@@ -27,7 +22,7 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
 
 // Whether the ray can hit anything at all: for Hi-Z, whether its screen path meets the
 // pyramid's occupied bounds (a hit needs a drawn texel); the seed's march and the DDA always
-// try. Rays toward the eye, which Hi-Z hands to the DDA, are tested the same way.
+// try.
 fn may_hit(origin: vec3<f32>, dir: vec3<f32>) -> bool {
     if TRACE_METHOD != METHOD_HIZ {
         return true;

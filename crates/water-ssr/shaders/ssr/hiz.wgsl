@@ -18,7 +18,10 @@
 // The walk covers only the part of the segment inside the pyramid's occupied bounds (the
 // screen rectangle of everything drawn); the first `hiz_start_steps` cells are walked at the
 // finest level, for contact hits next to the origin; `max_iterations` caps the loop. Rays
-// toward the eye never get here: ssr/dispatch.wgsl gives them to the DDA.
+// toward the eye walk the finest level only: a min pyramid proves a cell empty only for a ray
+// behind nothing in it, and a ray toward the eye that passes in front of a near texel and then
+// behind a farther one in the same coarse cell would be skipped past it (from above, half the
+// hull's reflection).
 
 // The ray: start (uv, z) and its change over the whole segment t in [0, 1].
 struct HizRay {
@@ -101,7 +104,8 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     }
 
     var t = span.x;
-    let top = i32(ssr.pyramid_levels) - 1;
+    // Rays toward the eye never climb (see the header).
+    let top = select(i32(ssr.pyramid_levels) - 1, 0, dir.z > 0.0);
     var level = 0;
     var iterations = 0u;
     // The march stops at each candidate, which the exact test then judges once, out of the
