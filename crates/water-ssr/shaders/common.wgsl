@@ -39,6 +39,14 @@ fn view_z_from_depth(inv_proj: mat4x4<f32>, uv: vec2<f32>, depth: f32) -> f32 {
     return p.z / p.w;
 }
 
+// View distance (metres, minus view z) of the depth `depth` under the perspective projection
+// `proj` (camera.rs): its depth is a + b / distance, so two of its entries invert it. Cheaper
+// than `view_z_from_depth`'s matrix product, which llvmpipe pays for every pixel of a block at
+// every step of a loop.
+fn view_distance(proj: mat4x4<f32>, depth: f32) -> f32 {
+    return proj[3].z / (depth + proj[2].z);
+}
+
 fn inside_unit_square(uv: vec2<f32>) -> bool {
     return all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
 }

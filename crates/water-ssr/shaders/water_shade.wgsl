@@ -86,10 +86,8 @@ fn seen_from_water(color: vec4<f32>, uv: vec2<f32>, r: vec3<f32>) -> vec4<f32> {
 }
 
 // Linear view distance of the scene's surface at `texel` (the far plane where it is empty).
-// The projection is a perspective one (camera.rs): its depth is a + b / distance, so the
-// inverse needs two of its entries, not the inverse matrix.
 fn scene_distance(texel: vec2<i32>) -> f32 {
-    return camera.proj[3].z / (load_depth(scene_depth, texel) + camera.proj[2].z);
+    return view_distance(camera.proj, load_depth(scene_depth, texel));
 }
 
 // Whether the camera sees the point `x` that the reflected ray `r` meets: then the trace had

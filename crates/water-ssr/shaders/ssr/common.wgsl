@@ -98,9 +98,9 @@ fn unproject(uv: vec2<f32>, z: f32) -> vec3<f32> {
     return p.xyz / p.w;
 }
 
-// Distance in front of the eye (-view z) of NDC depth `z` seen at `uv`.
-fn eye_depth(uv: vec2<f32>, z: f32) -> f32 {
-    return -view_z_from_depth(camera.inv_proj, uv, z);
+// Distance in front of the eye (-view z) of NDC depth `z`.
+fn eye_depth(z: f32) -> f32 {
+    return view_distance(camera.proj, z);
 }
 
 fn texel_at(uv: vec2<f32>) -> vec2<i32> {

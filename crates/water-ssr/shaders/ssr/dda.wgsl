@@ -53,7 +53,7 @@ fn dda_sample(ray: DdaRay, t: f32, half: f32, hit: ptr<function, Hit>) -> u32 {
     (*hit).fetches += 1u;
     (*hit).uv = uv;
     let d = load_depth(scene_depth, texel_at(uv));
-    let surface = eye_depth(uv, d);
+    let surface = eye_depth(d);
     if ray_far < surface {
         return DDA_FRONT;
     }

@@ -333,8 +333,8 @@ fn confirm_hit(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>, hit: ptr<fun
         // reference's test of a hit point on screen), and takes that pixel's colour.
         let q = project_uvz(origin + dir * e.distance);
         let at = texel_at(q.xy);
-        let depth = eye_depth(q.xy, q.z);
-        if abs(eye_depth(q.xy, load_depth(scene_depth, at)) - depth) >= depth_slack(depth) {
+        let depth = eye_depth(q.z);
+        if abs(eye_depth(load_depth(scene_depth, at)) - depth) >= depth_slack(depth) {
             return false;
         }
         e.texel = at;

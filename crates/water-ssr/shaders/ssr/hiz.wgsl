@@ -49,7 +49,7 @@ fn hiz_finest_test(p: vec3<f32>, exit_z: f32, hit: ptr<function, Hit>) -> bool {
     if p.z < surface_z {
         return false;
     }
-    let gap = eye_depth(uv, min(p.z, exit_z)) - eye_depth(uv, surface_z);
+    let gap = eye_depth(min(p.z, exit_z)) - eye_depth(surface_z);
     if gap <= ssr.thickness && surface_z < 1.0 {
         (*hit).uv = uv;
         (*hit).gap = max(gap, 0.0);
@@ -67,8 +67,8 @@ fn hiz_near_pass(exit: vec3<f32>, surface_z: f32) -> bool {
     if !has_flag(SSR_EXACT) || surface_z >= 1.0 {
         return false;
     }
-    let surface = eye_depth(exit.xy, surface_z);
-    return surface - eye_depth(exit.xy, exit.z) < depth_slack(surface);
+    let surface = eye_depth(surface_z);
+    return surface - eye_depth(exit.z) < depth_slack(surface);
 }
 
 fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
