@@ -47,6 +47,13 @@ fn view_distance(proj: mat4x4<f32>, depth: f32) -> f32 {
     return proj[3].z / (depth + proj[2].z);
 }
 
+// How far a depth sample may lie from a surface point at view distance `depth` and still hold
+// it (DEPTH_SLACK, generated from the Rust value, by which the reference also tells whether a
+// hit point is on screen).
+fn depth_slack(depth: f32) -> f32 {
+    return DEPTH_SLACK.x + DEPTH_SLACK.y * depth;
+}
+
 fn inside_unit_square(uv: vec2<f32>) -> bool {
     return all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
 }

@@ -108,8 +108,8 @@ const PROBE_BISECTING: u32 = 2u;
 // miss the box, or that a full reflection from the trace leaves nothing to fill (`wanted`
 // false), end before the first fetch. On llvmpipe only a loop skips lanes that are done: the
 // code of an `if` runs for every pixel, masked, so a bisection after the march cost every
-// water pixel its fetches, wanted or not (measured: the water shading pass 92 ms with the
-// lookup, 30 ms without, at 1280x720).
+// water pixel its fetches, wanted or not (measured at 1280x720: the water shading pass with
+// the fallback 92 ms before, 68-75 ms after, 28-31 ms without the fallback).
 fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
     var out = ProbeHit(vec4<f32>(0.0), 0.0);
     let m = vec3<f32>(1.0, -1.0, 1.0);

@@ -102,9 +102,8 @@ fn trace_could_see(x: vec3<f32>, r: vec3<f32>) -> bool {
     }
     let texel = scene_texel(uv);
     let seen = scene_distance(texel);
-    // DEPTH_SLACK (generated from the Rust value): the reference's classification of misses
-    // uses the same.
-    let tolerance = DEPTH_SLACK.x + DEPTH_SLACK.y * clip.w;
+    // The reference's classification of misses uses the same slack.
+    let tolerance = depth_slack(clip.w);
     if seen < clip.w - tolerance {
         return false;
     }

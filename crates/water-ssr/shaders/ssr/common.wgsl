@@ -65,13 +65,6 @@ struct Hit {
     fetches: u32,
 };
 
-// How far a depth sample may lie from a surface point at eye depth `depth` and still hold it
-// (DEPTH_SLACK, generated from the Rust value, by which the reference also tells whether a
-// hit point is on screen).
-fn depth_slack(depth: f32) -> f32 {
-    return DEPTH_SLACK.x + DEPTH_SLACK.y * depth;
-}
-
 // NDC depth of pyramid texel `coord` of `level`.
 fn pyramid_depth(coord: vec2<u32>, level: u32) -> f32 {
     let l = pyramid_layout.levels[level];

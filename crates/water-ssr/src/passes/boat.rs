@@ -11,6 +11,10 @@ use crate::scene::{BoatTexture, Mesh, MeshDraw, TextureImage, Vertex, Wrap};
 use crate::targets::{NORMAL_FORMAT, SCENE_COLOR_FORMAT, TRIANGLE_FORMAT};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform};
 
+// The exact hit test binds the boat uniform's first PLACEMENT_BYTES as its placement: `model`
+// and `normal_model` must come first.
+const _: () = assert!(std::mem::offset_of!(BoatUniform, mirror) as u64 == crate::passes::ssr::PLACEMENT_BYTES);
+
 /// What base-colour textures are stored as: the shader reads linear values, the hardware
 /// decodes sRGB before it filters, as the reference does.
 const TEXTURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
