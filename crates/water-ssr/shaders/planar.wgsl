@@ -93,6 +93,17 @@ fn probe_box_span(o: vec3<f32>, d: vec3<f32>) -> vec2<f32> {
     return vec2<f32>(max(max(lo.x, lo.y), max(lo.z, 0.0)), min(min(hi.x, hi.y), hi.z));
 }
 
+// Whether the lookup can find anything along the reflected ray `r` from `p`: the offset
+// lookup always samples; the ray lookup only where the ray meets the mirrored boat's box.
+fn probe_can_answer(p: vec3<f32>, r: vec3<f32>) -> bool {
+    if u32(probe.params.x) == PROBE_LOOKUP_OFFSET {
+        return true;
+    }
+    let m = vec3<f32>(1.0, -1.0, 1.0);
+    let span = probe_box_span(p * m, r * m);
+    return span.x < span.y;
+}
+
 fn probe_sample(uv: vec2<f32>) -> vec4<f32> {
     return textureSampleLevel(probe_color, linear_sampler, probe_safe_uv(uv), 0.0);
 }

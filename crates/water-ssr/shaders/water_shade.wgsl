@@ -30,6 +30,9 @@
 @group(1) @binding(9) var probe_depth: depth_texture;
 // The scene's normals turned toward the camera; a 1x1 zero stand-in without them.
 @group(1) @binding(10) var scene_normal: texture_2d<f32>;
+// 1 where the first shading pass found the probe lookup needed (`Shaded::probe_wanted`),
+// read by the fallback's classification alone (group 2: the first pass writes it).
+@group(2) @binding(0) var probe_wanted: texture_2d<f32>;
 
 // Water this close to the probe's plane (y = 0, planar.wgsl's mirror), in metres, with a
 // normal this close to straight up, is flat: the planar probe is its exact mirror image.
@@ -49,6 +52,9 @@ struct Shaded {
     reflection: vec4<f32>,
     // x: visible water (not covered by the scene); y: hit distance; z: depth fetches; w: 1.
     aux: vec4<f32>,
+    // Whether the probe lookup can change this colour (`probe_needed`, from the trace's
+    // weight): the pixels the fallback's pass shades again with it.
+    probe_wanted: bool,
 };
 
 fn schlick(f0: f32, cos_theta: f32) -> f32 {
@@ -142,12 +148,15 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
 
     var out: Shaded;
     let hit = textureLoad(ssr_hit, texel, 0);
+    // The scene colour's alpha at the hit is part of the trace's weight (probe_classify
+    // reads it the same way).
     if hit.z > 0.0 {
         // The scene colour is cleared to transparent black, so its alpha is the scene's
         // coverage at the (linearly filtered) hit: composite it over the sky.
         out.reflection = seen_from_water(textureSampleLevel(scene_color, linear_sampler, hit.xy, 0.0), hit.xy, r) * hit.z;
         out.aux.y = hit.w;
     }
+    out.probe_wanted = probe_needed(world, n, r, out.reflection.a);
     // The probe fills what the trace leaves: a miss, a doubtful hit, a hit's partial coverage
     // (nothing where the trace's weight is 1, and the ray lookup does no work there).
     // PROBE_COMPILED (generated, one pipeline each way) compiles the lookup out when the
@@ -157,7 +166,7 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
         // sampled where it meets the boat and shaded as seen along it; the trace only
         // resamples the screen. Elsewhere the probe is a single depth layer seen from the
         // mirrored eye, and answers only what the screen cannot.
-        let flat = abs(world.y) < FLAT_WATER && n.y > 1.0 - FLAT_WATER;
+        let flat = is_flat(world, n);
         if flat {
             out.reflection = vec4<f32>(0.0);
         }
@@ -183,6 +192,20 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     return out;
 }
 
+// Whether the water at `world` with normal `n` is flat: the probe is its exact mirror image.
+fn is_flat(world: vec3<f32>, n: vec3<f32>) -> bool {
+    return abs(world.y) < FLAT_WATER && n.y > 1.0 - FLAT_WATER;
+}
+
+// Whether the probe lookup can change the shading of the water at `world` (normal `n`,
+// reflected ray `r`) whose trace left reflection weight `traced`: on flat water, where the
+// probe replaces the trace, always; elsewhere where the trace leaves something to fill and
+// the lookup can find something there. Everywhere else `shade` gives the same colour with
+// the lookup as without it.
+fn probe_needed(world: vec3<f32>, n: vec3<f32>, r: vec3<f32>, traced: f32) -> bool {
+    return is_flat(world, n) || (traced < 1.0 && probe_can_answer(world, r));
+}
+
 // The water at this pixel, or nothing (discarded) where the surface pass drew none.
 fn water_at(position: vec4<f32>) -> vec4<f32> {
     let surface = textureLoad(surface_position, vec2<i32>(position.xy), 0);
@@ -198,6 +221,33 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(shade(vec2<i32>(position.xy), surface.xyz).color, 1.0);
 }
 
+// With the fallback on, the first shading pass also writes `probe_wanted`, and a second pass
+// shades again the pixels where it is set, with the lookup: this entry marks them in that
+// pass's mask (its pipeline writes the near plane where it does not discard), and the shading
+// with the lookup runs where the mask is marked. On llvmpipe every pixel pays for all the
+// code of a shader, taken or not: the lookup on every water pixel doubled the pass, and
+// deciding here from the shading's own inputs cost as much again as this one texel read
+// (docs/method.md, "The planar fallback").
+@fragment
+fn fs_probe_classify(@builtin(position) position: vec4<f32>) {
+    if textureLoad(probe_wanted, vec2<i32>(position.xy), 0).x < 0.5 {
+        discard;
+    }
+}
+
+struct MarkingOutput {
+    @location(0) color: vec4<f32>,
+    @location(1) probe_wanted: vec4<f32>,
+};
+
+// The first pass with the fallback on: the shading without the lookup, and where it is wanted.
+@fragment
+fn fs_main_marking(@builtin(position) position: vec4<f32>) -> MarkingOutput {
+    let surface = water_at(position);
+    let s = shade(vec2<i32>(position.xy), surface.xyz);
+    return MarkingOutput(vec4<f32>(s.color, 1.0), vec4<f32>(select(0.0, 1.0, s.probe_wanted)));
+}
+
 struct DebugOutput {
     @location(0) color: vec4<f32>,
     @location(1) reflection: vec4<f32>,
@@ -211,4 +261,19 @@ fn fs_debug(@builtin(position) position: vec4<f32>) -> DebugOutput {
     let surface = water_at(position);
     let s = shade(vec2<i32>(position.xy), surface.xyz);
     return DebugOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux);
+}
+
+struct DebugMarkingOutput {
+    @location(0) color: vec4<f32>,
+    @location(1) reflection: vec4<f32>,
+    @location(2) aux: vec4<f32>,
+    @location(3) probe_wanted: vec4<f32>,
+};
+
+// fs_debug with the fallback on: also where the lookup is wanted.
+@fragment
+fn fs_debug_marking(@builtin(position) position: vec4<f32>) -> DebugMarkingOutput {
+    let surface = water_at(position);
+    let s = shade(vec2<i32>(position.xy), surface.xyz);
+    return DebugMarkingOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux, vec4<f32>(select(0.0, 1.0, s.probe_wanted)));
 }

@@ -82,6 +82,10 @@ fn the_no_compute_modules_translate_to_webgl2_glsl() {
             assert_ne!(entry.stage, naga::ShaderStage::Compute, "{name}: {}", entry.name);
             let pipeline =
                 naga::back::glsl::PipelineOptions { shader_stage: entry.stage, entry_point: entry.name.clone(), multiview: None };
+            // As wgpu does before any backend: the override constants take their defaults.
+            let (module, info) =
+                naga::back::pipeline_constants::process_overrides(&module, &info, Some((entry.stage, &entry.name)), &Default::default())
+                    .unwrap_or_else(|e| panic!("{name}: {}: {e}", entry.name));
             let mut glsl = String::new();
             naga::back::glsl::Writer::new(&mut glsl, &module, &info, &options, &pipeline, Default::default())
                 .and_then(|mut w| w.write())

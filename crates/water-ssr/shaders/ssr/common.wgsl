@@ -133,10 +133,9 @@ fn pixel_noise(texel: vec2<i32>) -> f32 {
 // t0 > t1 when the segment misses them, and then no hit is possible. Only Hi-Z reads the
 // bounds, which the pyramid pass writes.
 fn occupied_span(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
-    let o = pyramid_layout.bounds;
     let margin = 1.0 / screen_size();
-    let lo = vec2<f32>(pyramid[o], pyramid[o + 1u]) - margin;
-    let hi = vec2<f32>(pyramid[o + 2u], pyramid[o + 3u]) + margin;
+    let lo = pyramid_layout.occupied.xy - margin;
+    let hi = pyramid_layout.occupied.zw + margin;
     let none = vec2<f32>(1.0, 0.0);
     if any(lo > hi) {
         return none;

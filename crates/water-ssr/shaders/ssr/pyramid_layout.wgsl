@@ -12,6 +12,9 @@ struct PyramidLayout {
     bounds: u32,
     _pad1: u32,
     _pad2: u32,
+    // The occupied bounds, copied here after each build: a uniform read where the storage
+    // buffer's would be one per pixel.
+    occupied: vec4<f32>,
     // Per level: x = offset of its first texel, y = width, z = height, w unused.
     levels: array<vec4<u32>, MAX_PYRAMID_LEVELS>,
 };

@@ -93,38 +93,53 @@ fn trace_start(start: RayStart) -> Traced {
     return out;
 }
 
-// The whole trace of one full-resolution pixel (the upsample's retrace).
-fn trace_pixel(texel: vec2<i32>) -> Traced {
+// Visible water at `texel` whose reflected ray may meet something drawn: the pixels the
+// full-resolution trace runs on. Its start is written to `start` when it is.
+fn wants_trace(texel: vec2<i32>, start: ptr<function, RayStart>) -> bool {
     let surface = visible_water(texel);
     if surface.w < 0.5 || !has_flag(SSR_ENABLED) {
-        return Traced(vec4<f32>(0.0), 0.0);
+        return false;
     }
-    let start = ray_start(texel, surface.xyz);
-    if !may_hit(start.origin, start.dir) {
+    *start = ray_start(texel, surface.xyz);
+    return may_hit((*start).origin, (*start).dir);
+}
+
+// The whole trace of one full-resolution pixel (the upsample's retrace).
+fn trace_pixel(texel: vec2<i32>) -> Traced {
+    var start: RayStart;
+    if !wants_trace(texel, &start) {
         return Traced(vec4<f32>(0.0), 0.0);
     }
     return trace_start(start);
 }
 
 // Full-screen fragment passes rather than compute dispatches: no storage textures, which
-// WebGL2 lacks. Pixels with nothing to trace are discarded and keep the targets' cleared
-// zeros (a miss, no fetches).
+// WebGL2 lacks. Pixels with nothing to trace keep the targets' cleared zeros (a miss, no
+// fetches).
 struct FullOutput {
     @location(0) hit: vec4<f32>,
     @location(1) fetches: vec4<f32>,
 };
 
+// The classification, drawn first in the trace's pass: it marks the trace mask (its pipeline
+// writes the near plane where it does not discard) where the pixel wants a trace, and the
+// trace, depth-tested against the mask, runs only there. On llvmpipe a block pays for all
+// the code of a shader whichever way its branches go (docs/method.md, "The trace pass"): it
+// is this cheap test, not the trace's early exits, that keeps the trace off the pixels that
+// cannot hit (about four water pixels in five at the default view).
+@fragment
+fn fs_classify(@builtin(position) position: vec4<f32>) {
+    var start: RayStart;
+    if !wants_trace(vec2<i32>(position.xy), &start) {
+        discard;
+    }
+}
+
+// Runs where fs_classify marked the mask, so every fragment has a ray to follow.
 @fragment
 fn fs_trace_full(@builtin(position) position: vec4<f32>) -> FullOutput {
     let texel = vec2<i32>(position.xy);
-    let surface = visible_water(texel);
-    if surface.w < 0.5 || !has_flag(SSR_ENABLED) {
-        discard;
-    }
-    let start = ray_start(texel, surface.xyz);
-    if !may_hit(start.origin, start.dir) {
-        discard;
-    }
+    let start = ray_start(texel, textureLoad(surface_position, texel, 0).xyz);
     let traced = trace_start(start);
     return FullOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0));
 }

@@ -91,6 +91,11 @@ pub(crate) enum Coverage {
     /// Every pixel, writing the fragment shader's depth (a mask for a later
     /// [`Coverage::Depth`] pass).
     WritesMask,
+    /// Marks a mask for a later [`Coverage::Depth`] pass drawn over it: the triangle lies on
+    /// the near plane (`FULLSCREEN_DEPTH` = 0) and is written wherever the fragment shader
+    /// does not discard, with no depth from the shader (on llvmpipe a shader's own depth
+    /// output costs several times the test it feeds).
+    Marks,
 }
 
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
@@ -104,18 +109,21 @@ pub(crate) fn fullscreen_pipeline(
     targets: &[Option<wgpu::ColorTargetState>],
     coverage: Coverage,
 ) -> wgpu::RenderPipeline {
+    let near = [("FULLSCREEN_DEPTH", 0.0)];
+    let constants: &[(&str, f64)] = if coverage == Coverage::Marks { &near } else { &[] };
+    let options = wgpu::PipelineCompilationOptions { constants, ..Default::default() };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
-        vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+        vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: options.clone(), buffers: &[] },
         primitive: wgpu::PrimitiveState::default(),
         depth_stencil: match coverage {
             Coverage::All => None,
             Coverage::Depth => Some(depth_state(wgpu::CompareFunction::Greater, false)),
-            Coverage::WritesMask => Some(depth_state(wgpu::CompareFunction::Always, true)),
+            Coverage::WritesMask | Coverage::Marks => Some(depth_state(wgpu::CompareFunction::Always, true)),
         },
         multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: Default::default(), targets }),
+        fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: options, targets }),
         multiview_mask: None,
         cache: None,
     })

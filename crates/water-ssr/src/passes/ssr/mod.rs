@@ -100,6 +100,12 @@ pub struct SsrTargets {
     pub(crate) pyramid_layout: wgpu::Buffer,
     /// The half-resolution trace's outputs.
     pub half: HalfTargets,
+    /// Depth 0 where the full-resolution trace has a ray to follow (visible water whose ray
+    /// can meet something drawn, [`MethodPipelines::classify`]), 1 elsewhere: the trace is
+    /// depth-tested against it in the same pass, so that on a rasteriser that tests depth
+    /// before shading (llvmpipe) the other pixels never run its code (`docs/method.md`,
+    /// "The trace pass").
+    pub trace_mask: Target,
     /// Depth 0 where the upsample found no blend of the half-resolution samples right, 1
     /// (the far plane) elsewhere: the retrace's depth test passes only there, so on a
     /// rasteriser that tests depth before shading, only those pixels pay for a trace.
@@ -134,23 +140,17 @@ pub struct SsrTimestamps<'a> {
     pub retrace: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
-/// One method's pipelines: the trace into the full-resolution targets, or into
-/// [`HalfTargets`]; the upsample from those, which marks the pixels it cannot blend in
-/// [`SsrTargets::retrace_mask`]; and the full-resolution retrace of the marked pixels.
+/// One method's pipelines: the trace into the full-resolution targets, after the
+/// classification that marks where it runs, or into [`HalfTargets`]; the upsample from
+/// those, which marks the pixels it cannot blend in [`SsrTargets::retrace_mask`]; and the
+/// full-resolution retrace of the marked pixels.
 struct MethodPipelines {
+    /// Writes [`SsrTargets::trace_mask`] (and no colour): the pixels whose ray may hit.
+    classify: wgpu::RenderPipeline,
     full: wgpu::RenderPipeline,
     half: wgpu::RenderPipeline,
     upsample: wgpu::RenderPipeline,
     retrace: wgpu::RenderPipeline,
-}
-
-impl MethodPipelines {
-    fn trace(&self, resolution: TraceResolution) -> &wgpu::RenderPipeline {
-        match resolution {
-            TraceResolution::Full => &self.full,
-            TraceResolution::Half => &self.half,
-        }
-    }
 }
 
 /// The trace pipelines of every tracing method, named; Hi-Z's only with compute.
@@ -170,6 +170,9 @@ impl TracePipelines {
         upsample_layout: &wgpu::PipelineLayout,
     ) -> Self {
         let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
+        // The trace's attachments, left untouched: the classification shares its pass.
+        let untouched = |format| Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::empty() });
+        let classify_targets = [untouched(HIT_FORMAT), untouched(FETCH_FORMAT)];
         let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
         let shader = |label: String, source: String| {
             device
@@ -180,6 +183,15 @@ impl TracePipelines {
             let upsample = shader(format!("SsrPass::upsample_shader_{method}"), crate::shaders::ssr_upsample_module(method, &capabilities));
             let label = |name: &str| format!("SsrPass::pipeline_{method}_{name}");
             MethodPipelines {
+                classify: fullscreen_pipeline(
+                    device,
+                    &label("classify"),
+                    trace_layout,
+                    &trace,
+                    "fs_classify",
+                    &classify_targets,
+                    Coverage::Marks,
+                ),
                 full: fullscreen_pipeline(device, &label("full"), trace_layout, &trace, "fs_trace_full", &full_targets, Coverage::Depth),
                 // Half-size targets: the full-size water depth cannot be attached.
                 half: fullscreen_pipeline(device, &label("half"), trace_layout, &trace, "fs_trace_half", &half_targets, Coverage::All),
@@ -322,8 +334,9 @@ impl SsrPass {
             fetches: Target::with_usage(device, "HalfTargets::fetches", half_size, FETCH_FORMAT, usage),
             guide: Target::with_usage(device, "HalfTargets::guide", half_size, GUIDE_FORMAT, usage),
         };
-        let retrace_mask =
-            Target::with_usage(device, "SsrTargets::retrace_mask", size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let mask = |label| Target::with_usage(device, label, size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let retrace_mask = mask("SsrTargets::retrace_mask");
+        let trace_mask = mask("SsrTargets::trace_mask");
         const CHECKED: &str = "sizes are checked against the device limits";
         let pyramid = self.pyramid.as_ref().map(|p| p.pyramid(device, inputs.scene_depth, size).expect(CHECKED));
         let pyramid_layout = match &pyramid {
@@ -388,7 +401,7 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 2, resource: view(&half.guide.view) },
             ],
         });
-        SsrTargets { hit, fetches, pyramid, pyramid_layout, half, retrace_mask, uniform_group, input_group, upsample_group }
+        SsrTargets { hit, fetches, pyramid, pyramid_layout, half, trace_mask, retrace_mask, uniform_group, input_group, upsample_group }
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
@@ -406,16 +419,10 @@ impl SsrPass {
     /// resolution, the upsample and the retrace. Passes that have nothing to do are recorded empty when they
     /// carry timestamps, so that every pass is always timed. With SSR off the trace still
     /// clears its outputs, so shading sees misses; so does a method the device cannot run
-    /// (Hi-Z without compute, which [`crate::Renderer`] refuses). Full-resolution passes run
-    /// only where `water_depth` (the water surface pass's depth, of the targets' size) holds
-    /// water.
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        targets: &SsrTargets,
-        water_depth: &wgpu::TextureView,
-        timestamps: SsrTimestamps<'_>,
-    ) {
+    /// (Hi-Z without compute, which [`crate::Renderer`] refuses). The full-resolution trace
+    /// runs only where its classification, drawn first in the same pass, found a ray to follow
+    /// ([`SsrTargets::trace_mask`]).
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>) {
         match (&self.pyramid, &targets.pyramid) {
             (Some(pass), Some(pyramid)) if self.enabled && self.method == TraceMethod::HiZ => {
                 pass.record(encoder, pyramid, timestamps.pyramid);
@@ -456,17 +463,20 @@ impl SsrPass {
             attachments.push(color_attachment(&targets.half.guide.view, clear));
         }
         let groups = [&targets.uniform_group, &targets.input_group];
-        let draw = pipelines.map(|p| (p.trace(self.resolution), &groups[..]));
-        let depth = if half { None } else { Some(Depth::Test(water_depth)) };
+        let trace = pipelines.map(|p| if half { vec![&p.half] } else { vec![&p.classify, &p.full] });
+        let draw = trace.as_deref().map(|t| (t, &groups[..]));
+        let depth = if half { None } else { Some(Depth::Clear(&targets.trace_mask.view)) };
         fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, draw, timestamps.trace);
         if let (true, Some(pipelines)) = (half, pipelines) {
             let groups = [&targets.uniform_group, &targets.input_group, &targets.upsample_group];
             let attachments = [color_attachment(&targets.hit.view, clear), color_attachment(&targets.fetches.view, clear)];
             let mask = Some(Depth::Clear(&targets.retrace_mask.view));
-            fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, Some((&pipelines.upsample, &groups)), timestamps.upsample);
+            let upsample = Some((&[&pipelines.upsample][..], &groups[..]));
+            fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, upsample, timestamps.upsample);
             let attachments = [color_attachment(&targets.hit.view, None), color_attachment(&targets.fetches.view, None)];
             let mask = Some(Depth::Test(&targets.retrace_mask.view));
-            fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, Some((&pipelines.retrace, &groups)), timestamps.retrace);
+            let retrace = Some((&[&pipelines.retrace][..], &groups[..]));
+            fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, retrace, timestamps.retrace);
             return;
         }
         // Nothing to upsample: passes that only keep the guide, for the timestamps.
@@ -510,14 +520,14 @@ enum Depth<'a> {
     Clear(&'a wgpu::TextureView),
 }
 
-/// A render pass over `attachments` and `depth` that draws the full-screen triangle with
-/// `draw`'s pipeline and bind groups (group 0 first), or draws nothing.
+/// A render pass over `attachments` and `depth` that draws the full-screen triangle with each
+/// of `draw`'s pipelines in turn, over its bind groups (group 0 first), or draws nothing.
 fn fullscreen_pass(
     encoder: &mut wgpu::CommandEncoder,
     label: &str,
     attachments: &[Option<wgpu::RenderPassColorAttachment<'_>>],
     depth: Option<Depth<'_>>,
-    draw: Option<(&wgpu::RenderPipeline, &[&wgpu::BindGroup])>,
+    draw: Option<(&[&wgpu::RenderPipeline], &[&wgpu::BindGroup])>,
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -531,11 +541,13 @@ fn fullscreen_pass(
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    if let Some((pipeline, groups)) = draw {
-        pass.set_pipeline(pipeline);
+    if let Some((pipelines, groups)) = draw {
         for (index, group) in groups.iter().enumerate() {
             pass.set_bind_group(index as u32, *group, &[]);
         }
-        pass.draw(0..3, 0..1);
+        for pipeline in pipelines {
+            pass.set_pipeline(pipeline);
+            pass.draw(0..3, 0..1);
+        }
     }
 }

@@ -40,6 +40,11 @@ pub struct PyramidLayoutUniform {
     pub bounds: u32,
     /// Padding to 16 bytes.
     pub _pad: [u32; 2],
+    /// The occupied bounds themselves, copied here from the buffer after each build
+    /// ([`DepthPyramidPass::record`]); the CPU writes "none" (min > max). Read as a uniform,
+    /// the trace's classification of every pixel pays one broadcast instead of four storage
+    /// reads, which llvmpipe makes per pixel (about 10 ms a frame at 1280x720).
+    pub occupied: [f32; 4],
     /// Per level: offset of its first texel, width, height, unused.
     pub levels: [[u32; 4]; MAX_PYRAMID_LEVELS],
 }
@@ -58,7 +63,7 @@ impl PyramidLayoutUniform {
             *slot = [offset, w, h, 0];
             offset += w * h;
         }
-        Some(Self { count, bounds: offset, _pad: [0; 2], levels })
+        Some(Self { count, bounds: offset, _pad: [0; 2], occupied: [1.0, 1.0, 0.0, 0.0], levels })
     }
 
     /// Texels in all levels.
@@ -174,17 +179,14 @@ impl DepthPyramidPass {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let init = |label: &str, contents: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage: wgpu::BufferUsages::UNIFORM,
-            })
+        let init = |label: &str, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
         };
-        let layout_buffer = init("DepthPyramid::layout", bytemuck::bytes_of(&layout));
+        let uniform = wgpu::BufferUsages::UNIFORM;
+        let layout_buffer = init("DepthPyramid::layout", bytemuck::bytes_of(&layout), uniform | wgpu::BufferUsages::COPY_DST);
         let groups = (0..layout.count)
             .map(|level| {
-                let target = init("DepthPyramid::target_level", bytemuck::bytes_of(&[level, 0, 0, 0]));
+                let target = init("DepthPyramid::target_level", bytemuck::bytes_of(&[level, 0, 0, 0]), uniform);
                 let mut entries = vec![
                     wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(depth) },
                     wgpu::BindGroupEntry { binding: 1, resource: buffer.as_entire_binding() },
@@ -203,7 +205,8 @@ impl DepthPyramidPass {
     }
 
     /// Records the copy, every reduction and the bounds, one dispatch each, in one compute
-    /// pass (each dispatch sees the previous one's writes).
+    /// pass (each dispatch sees the previous one's writes), then the bounds' copy into the
+    /// layout uniform ([`PyramidLayoutUniform::occupied`]).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -221,6 +224,10 @@ impl DepthPyramidPass {
         // One workgroup; any level's group binds the buffer and the layout it reads.
         pass.set_pipeline(&self.bounds_pipeline);
         pass.dispatch_workgroups(1, 1, 1);
+        drop(pass);
+        let occupied = std::mem::offset_of!(PyramidLayoutUniform, occupied) as u64;
+        let bytes = std::mem::size_of::<[f32; 4]>() as u64;
+        encoder.copy_buffer_to_buffer(&pyramid.buffer, u64::from(pyramid.layout.bounds) * 4, &pyramid.layout_buffer, occupied, bytes);
     }
 }
 
@@ -258,6 +265,9 @@ mod tests {
         assert_eq!(&l.levels[..3], &[[0, 5, 3, 0], [15, 2, 1, 0], [17, 1, 1, 0]]);
         assert_eq!(l.texels(), 18);
         assert!(PyramidLayoutUniform::new((1 << 16, 1)).is_none());
-        assert_eq!(std::mem::size_of::<PyramidLayoutUniform>(), 16 + 16 * MAX_PYRAMID_LEVELS);
+        // Header, the occupied bounds (none until a build copies them in), the levels.
+        assert!(l.occupied[0] > l.occupied[2] && l.occupied[1] > l.occupied[3]);
+        assert_eq!(std::mem::offset_of!(PyramidLayoutUniform, occupied), 16);
+        assert_eq!(std::mem::size_of::<PyramidLayoutUniform>(), 32 + 16 * MAX_PYRAMID_LEVELS);
     }
 }

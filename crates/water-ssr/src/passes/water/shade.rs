@@ -2,12 +2,9 @@
 //! traced reflection and the sky (`docs/method.md`, "Shading").
 
 use crate::passes::{
-    color_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry, texture_entry,
-    uniform_buffer, uniform_entry, Coverage, DepthReads,
+    color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
+    texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads,
 };
-
-/// Shading runs only where the surface pass drew water.
-const WATER: Coverage = Coverage::Depth;
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
 
@@ -33,6 +30,37 @@ pub struct ShadeInputs<'a> {
     pub probe_depth: &'a wgpu::TextureView,
     /// The scene's normals turned toward the camera (float, xyz), or a zero texel.
     pub scene_normal: &'a wgpu::TextureView,
+    /// [`PROBE_WANTED_FORMAT`], of the output's size: where the first pass found the probe
+    /// lookup wanted, written there and read by the fallback's pass ([`ShadeTargets::wanted`]).
+    pub probe_wanted: &'a wgpu::TextureView,
+}
+
+/// Format of the shading's "probe lookup wanted" target (1 where it is).
+pub const PROBE_WANTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+
+/// The shading's bind groups over one set of [`ShadeInputs`] (groups 1 and 2).
+pub struct ShadeGroups {
+    input: wgpu::BindGroup,
+    /// [`ShadeInputs::probe_wanted`], for the fallback's classification alone.
+    wanted: wgpu::BindGroup,
+}
+
+/// A shading pass's colour attachments: the output, the debug outputs, how the debug and
+/// "wanted" ones load, and the "wanted" target.
+type ShadeColors<'a> =
+    (&'a wgpu::TextureView, Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>, Option<wgpu::Color>, Option<&'a wgpu::TextureView>);
+
+/// The shading's attachments besides the output and the debug outputs.
+pub struct ShadeTargets<'a> {
+    /// The water surface pass's depth (`Depth32Float`, read only): without the fallback,
+    /// shading runs where it holds water.
+    pub water: &'a wgpu::TextureView,
+    /// A `Depth32Float` target of the output's size, cleared and written: with the fallback,
+    /// the water pixels that need the probe lookup.
+    pub mask: &'a wgpu::TextureView,
+    /// [`ShadeInputs::probe_wanted`] again, as the first pass's attachment with the fallback
+    /// on (cleared and written).
+    pub wanted: &'a wgpu::TextureView,
 }
 
 /// The group and binding of the nearest sampler that reads the scene's and the probe's depth
@@ -48,18 +76,44 @@ pub struct WaterShadePass {
     probe: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
     input_layout: wgpu::BindGroupLayout,
+    wanted_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
-    /// With the planar fallback's lookup compiled in, and without it.
-    with_probe: ShadePipelines,
+    /// The shading without the planar fallback's lookup, wherever the surface pass drew water.
     without_probe: ShadePipelines,
+    /// With the fallback on, a second pass: the classification, then the shading with the
+    /// lookup where it is needed, over the first pass's colour.
+    with_probe: ProbePipelines,
     /// Whether this frame's probe uniform turns the fallback on.
     probe_on: bool,
 }
 
-/// The shading pipelines of one shader variant: into the output, and with the debug outputs.
+/// One fragment entry's pipelines: into the output, and with the debug outputs.
 struct ShadePipelines {
     main: wgpu::RenderPipeline,
     debug: wgpu::RenderPipeline,
+}
+
+impl ShadePipelines {
+    fn get(&self, debug: bool) -> &wgpu::RenderPipeline {
+        if debug {
+            &self.debug
+        } else {
+            &self.main
+        }
+    }
+}
+
+/// The shading with the fallback on: the first pass's shading without the lookup, which also
+/// marks where it is wanted, then the fallback's pass, in the order drawn over the shading
+/// mask (`fs_probe_classify` in `water_shade.wgsl`).
+struct ProbePipelines {
+    /// The shading without the lookup, also writing [`ShadeInputs::probe_wanted`].
+    marking: ShadePipelines,
+    /// Marks the water pixels where the lookup is needed; writes no colour.
+    classify: ShadePipelines,
+    /// The shading with the lookup, on the marked pixels: it replaces the first pass's colour
+    /// there.
+    marked: ShadePipelines,
 }
 
 impl WaterShadePass {
@@ -106,26 +160,76 @@ impl WaterShadePass {
         entries.extend(depth.layout_entry());
         let input_layout = device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("WaterShadePass::input_layout"), entries: &entries });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("WaterShadePass::pipeline_layout"),
-            bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
-            immediate_size: 0,
+        // Read only by the fallback's classification, in a group of its own: the first pass
+        // writes the texture, and binding it there would be a conflicting use.
+        let wanted_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("WaterShadePass::wanted_layout"),
+            entries: &[texture_entry(0, unfilterable, d2)],
         });
-        let debug_targets = [opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
-        let pipelines = |probe: bool| {
-            let label = |name: &str| format!("WaterShadePass::{name}{}", if probe { "_probe" } else { "" });
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(&label("shader")),
+        let pipeline_layout = |label: &str, groups: &[Option<&wgpu::BindGroupLayout>]| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: groups,
+                immediate_size: 0,
+            })
+        };
+        let layout = pipeline_layout("WaterShadePass::pipeline_layout", &[Some(&uniform_layout), Some(&input_layout)]);
+        let classify_layout =
+            pipeline_layout("WaterShadePass::classify_layout", &[Some(&uniform_layout), Some(&input_layout), Some(&wanted_layout)]);
+        let module = |probe: bool| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(if probe { "WaterShadePass::shader_probe" } else { "WaterShadePass::shader" }),
                 source: wgpu::ShaderSource::Wgsl(crate::shaders::water_shade_module(probe, &caps).into()),
-            });
+            })
+        };
+        let (plain, with_lookup) = (module(false), module(true));
+        let main_targets = vec![opaque(output_format)];
+        let debug_targets = vec![opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
+        let marking = |targets: &[Option<wgpu::ColorTargetState>]| [targets, &[opaque(PROBE_WANTED_FORMAT)]].concat();
+        let untouched = |targets: &[Option<wgpu::ColorTargetState>]| -> Vec<Option<wgpu::ColorTargetState>> {
+            targets.iter().map(|t| t.clone().map(|t| wgpu::ColorTargetState { write_mask: wgpu::ColorWrites::empty(), ..t })).collect()
+        };
+        // Each pipeline pair: its module, its entries and its targets, into the output and with
+        // the debug outputs.
+        type Targets = Vec<Option<wgpu::ColorTargetState>>;
+        let pipelines_over = |layout: &wgpu::PipelineLayout,
+                              name: &str,
+                              module: &wgpu::ShaderModule,
+                              (main_entry, debug_entry): (&str, &str),
+                              (main, debug): (Targets, Targets),
+                              coverage| {
+            let label = |suffix: &str| format!("WaterShadePass::{name}{suffix}");
             ShadePipelines {
-                main: fullscreen_pipeline(device, &label("pipeline"), &layout, &module, "fs_main", &[opaque(output_format)], WATER),
-                debug: fullscreen_pipeline(device, &label("debug_pipeline"), &layout, &module, "fs_debug", &debug_targets, WATER),
+                main: fullscreen_pipeline(device, &label("_pipeline"), layout, module, main_entry, &main, coverage),
+                debug: fullscreen_pipeline(device, &label("_debug_pipeline"), layout, module, debug_entry, &debug, coverage),
             }
         };
+        let pipelines = |name: &str, module: &wgpu::ShaderModule, entries: (&str, &str), targets: (Targets, Targets), coverage| {
+            pipelines_over(&layout, name, module, entries, targets, coverage)
+        };
+        let shading = ("fs_main", "fs_debug");
+        let colour = (main_targets.clone(), debug_targets.clone());
         Self {
-            with_probe: pipelines(true),
-            without_probe: pipelines(false),
+            // Shading runs only where the surface pass drew water.
+            without_probe: pipelines("plain", &plain, shading, colour.clone(), Coverage::Depth),
+            with_probe: ProbePipelines {
+                marking: pipelines(
+                    "marking",
+                    &plain,
+                    ("fs_main_marking", "fs_debug_marking"),
+                    (marking(&main_targets), marking(&debug_targets)),
+                    Coverage::Depth,
+                ),
+                classify: pipelines_over(
+                    &classify_layout,
+                    "probe_classify",
+                    &plain,
+                    ("fs_probe_classify", "fs_probe_classify"),
+                    (untouched(&main_targets), untouched(&debug_targets)),
+                    Coverage::Marks,
+                ),
+                marked: pipelines("marked", &with_lookup, shading, colour, Coverage::Depth),
+            },
             probe_on: false,
             depth,
             camera,
@@ -134,12 +238,13 @@ impl WaterShadePass {
             probe,
             uniform_group,
             input_layout,
+            wanted_layout,
             sampler: linear_sampler(device, "WaterShadePass::sampler"),
         }
     }
 
     /// The bind group over `inputs`.
-    pub fn bind(&self, device: &wgpu::Device, inputs: &ShadeInputs<'_>) -> wgpu::BindGroup {
+    pub fn bind(&self, device: &wgpu::Device, inputs: &ShadeInputs<'_>) -> ShadeGroups {
         let view = wgpu::BindingResource::TextureView;
         let mut entries = vec![
             wgpu::BindGroupEntry { binding: 0, resource: view(inputs.surface_position) },
@@ -155,11 +260,17 @@ impl WaterShadePass {
             wgpu::BindGroupEntry { binding: 10, resource: view(inputs.scene_normal) },
         ];
         entries.extend(self.depth.group_entry());
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
+        let input = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("WaterShadePass::input_group"),
             layout: &self.input_layout,
             entries: &entries,
-        })
+        });
+        let wanted = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("WaterShadePass::wanted_group"),
+            layout: &self.wanted_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: view(inputs.probe_wanted) }],
+        });
+        ShadeGroups { input, wanted }
     }
 
     /// Uploads this frame's uniforms; a zeroed `probe` leaves the fallback off.
@@ -178,34 +289,83 @@ impl WaterShadePass {
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(water));
     }
 
-    /// Shades the water over `color` (loaded), where `water_depth` holds water; with
+    /// Shades the water over `color` (loaded), where `targets.water` holds water; with
     /// `debug`, also writes the reflection layer and trace data (cleared to zero first).
+    /// With the fallback on, the pixels that need its lookup are shaded again with it, in a
+    /// second pass over `targets.mask`; the timestamps span both.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        group: &wgpu::BindGroup,
+        groups: &ShadeGroups,
         color: &wgpu::TextureView,
-        water_depth: &wgpu::TextureView,
+        targets: ShadeTargets<'_>,
         debug: Option<(&wgpu::TextureView, &wgpu::TextureView)>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let (first, second) = match timestamps {
+            Some(t) if self.probe_on => {
+                let end = t.end_of_pass_write_index;
+                let first = wgpu::RenderPassTimestampWrites { end_of_pass_write_index: None, ..t.clone() };
+                (
+                    Some(first),
+                    Some(wgpu::RenderPassTimestampWrites { beginning_of_pass_write_index: None, end_of_pass_write_index: end, ..t }),
+                )
+            }
+            t => (t, None),
+        };
+        let clear = Some(wgpu::Color::TRANSPARENT);
+        let water = read_only_depth_attachment(targets.water);
+        let input = [&groups.input];
+        if !self.probe_on {
+            let draws = [&self.without_probe];
+            self.shade_pass(encoder, "WaterShadePass::pass", &input, (color, debug, clear, None), water, &draws, first);
+            return;
+        }
+        let p = &self.with_probe;
+        let colors = (color, debug, clear, Some(targets.wanted));
+        self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, water, &[&p.marking], first);
+        let mask = depth_attachment(targets.mask, true);
+        let groups = [&groups.input, &groups.wanted];
+        let draws = [&p.classify, &p.marked];
+        self.shade_pass(encoder, "WaterShadePass::fallback_pass", &groups, (color, debug, None, None), mask, &draws, second);
+    }
+
+    /// One render pass drawing `draws` in turn over `color`, `debug` and `wanted` (those two
+    /// cleared to `clear` or, with `None`, loaded), with `groups` bound from group 1 on.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        label: &str,
+        groups: &[&wgpu::BindGroup],
+        (color, debug, clear, wanted): ShadeColors<'_>,
+        depth: Option<wgpu::RenderPassDepthStencilAttachment<'_>>,
+        draws: &[&ShadePipelines],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut colors = vec![color_attachment(color, None)];
         if let Some((reflection, aux)) = debug {
-            colors.push(color_attachment(reflection, Some(wgpu::Color::TRANSPARENT)));
-            colors.push(color_attachment(aux, Some(wgpu::Color::TRANSPARENT)));
+            colors.push(color_attachment(reflection, clear));
+            colors.push(color_attachment(aux, clear));
+        }
+        if let Some(wanted) = wanted {
+            colors.push(color_attachment(wanted, clear));
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("WaterShadePass::pass"),
+            label: Some(label),
             color_attachments: &colors,
-            depth_stencil_attachment: read_only_depth_attachment(water_depth),
+            depth_stencil_attachment: depth,
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let pipelines = if self.probe_on { &self.with_probe } else { &self.without_probe };
-        pass.set_pipeline(if debug.is_some() { &pipelines.debug } else { &pipelines.main });
         pass.set_bind_group(0, &self.uniform_group, &[]);
-        pass.set_bind_group(1, group, &[]);
-        pass.draw(0..3, 0..1);
+        for (index, group) in groups.iter().enumerate() {
+            pass.set_bind_group(index as u32 + 1, *group, &[]);
+        }
+        for pipelines in draws {
+            pass.set_pipeline(pipelines.get(debug.is_some()));
+            pass.draw(0..3, 0..1);
+        }
     }
 }
