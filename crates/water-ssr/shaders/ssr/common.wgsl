@@ -128,14 +128,26 @@ fn pixel_noise(texel: vec2<i32>) -> f32 {
     return fract(52.9829189 * fract(dot(p, vec2<f32>(0.06711056, 0.00583715))));
 }
 
+// The occupied bounds of the pyramid as its buffer holds them (see `occupied_span`).
+fn stored_bounds() -> vec4<f32> {
+    let o = pyramid_layout.bounds;
+    return vec4<f32>(pyramid[o], pyramid[o + 1u], pyramid[o + 2u], pyramid[o + 3u]);
+}
+
 // The part [t0, t1] of the screen segment from `a` to `b` (UV, t in [0, 1]) that lies inside
-// the occupied bounds of the pyramid (everything drawn), grown by a pixel against rounding;
-// t0 > t1 when the segment misses them, and then no hit is possible. Only Hi-Z reads the
-// bounds, which the pyramid pass writes.
-fn occupied_span(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+// the occupied `bounds` of the pyramid (everything drawn: min x, min y, max x, max y), grown
+// by a pixel against rounding; t0 > t1 when the segment misses them, and then no hit is
+// possible. Only Hi-Z reads the bounds, which the pyramid pass writes into its buffer and then
+// copies into its layout uniform (`pyramid_layout.occupied`). The full-resolution trace's
+// classification, run on every pixel, reads the uniform (four storage reads a pixel cost it
+// about 10 ms at 1280x720 on llvmpipe); the traces read the buffer: measured, with the uniform
+// there the half-resolution trace took 195 ms instead of 44 and its retrace 62 instead of 24
+// on llvmpipe, at the same fetch counts (the cause lies in llvmpipe's code generation; not
+// found).
+fn occupied_span(a: vec2<f32>, b: vec2<f32>, bounds: vec4<f32>) -> vec2<f32> {
     let margin = 1.0 / screen_size();
-    let lo = pyramid_layout.occupied.xy - margin;
-    let hi = pyramid_layout.occupied.zw + margin;
+    let lo = bounds.xy - margin;
+    let hi = bounds.zw + margin;
     let none = vec2<f32>(1.0, 0.0);
     if any(lo > hi) {
         return none;

@@ -21,13 +21,13 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
 }
 
 // Whether the ray can hit anything at all: for Hi-Z, whether its screen path meets the
-// pyramid's occupied bounds (a hit needs a drawn texel); the seed's march and the DDA always
-// try.
-fn may_hit(origin: vec3<f32>, dir: vec3<f32>) -> bool {
+// pyramid's occupied bounds (a hit needs a drawn texel; `bounds`, `pyramid_layout.occupied`
+// or `stored_bounds()`); the seed's march and the DDA always try.
+fn may_hit(origin: vec3<f32>, dir: vec3<f32>, bounds: vec4<f32>) -> bool {
     if TRACE_METHOD != METHOD_HIZ {
         return true;
     }
     let end = origin + dir * length_to_near_plane(origin, dir, 1.0e5);
-    let span = occupied_span(project_uvz(origin).xy, project_uvz(end).xy);
+    let span = occupied_span(project_uvz(origin).xy, project_uvz(end).xy, bounds);
     return span.x <= span.y;
 }

@@ -98,7 +98,7 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
     let step_sign = select(vec2<f32>(0.0), vec2<f32>(1.0), ray.d.xy > vec2<f32>(0.0));
     // Only the part of the path over something drawn can hit: most rays over open water
     // never cross it and cost nothing more.
-    let span = occupied_span(ray.a.xy, ray.a.xy + ray.d.xy);
+    let span = occupied_span(ray.a.xy, ray.a.xy + ray.d.xy, stored_bounds());
     if span.x > span.y {
         return hit;
     }

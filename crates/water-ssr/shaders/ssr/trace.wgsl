@@ -93,21 +93,22 @@ fn trace_start(start: RayStart) -> Traced {
     return out;
 }
 
-// Visible water at `texel` whose reflected ray may meet something drawn: the pixels the
-// full-resolution trace runs on. Its start is written to `start` when it is.
-fn wants_trace(texel: vec2<i32>, start: ptr<function, RayStart>) -> bool {
+// Visible water at `texel` whose reflected ray may meet something drawn (within `bounds`, as
+// `may_hit` reads them): the pixels the full-resolution trace runs on. Its start is written
+// to `start` when it is.
+fn wants_trace(texel: vec2<i32>, bounds: vec4<f32>, start: ptr<function, RayStart>) -> bool {
     let surface = visible_water(texel);
     if surface.w < 0.5 || !has_flag(SSR_ENABLED) {
         return false;
     }
     *start = ray_start(texel, surface.xyz);
-    return may_hit((*start).origin, (*start).dir);
+    return may_hit((*start).origin, (*start).dir, bounds);
 }
 
 // The whole trace of one full-resolution pixel (the upsample's retrace).
 fn trace_pixel(texel: vec2<i32>) -> Traced {
     var start: RayStart;
-    if !wants_trace(texel, &start) {
+    if !wants_trace(texel, stored_bounds(), &start) {
         return Traced(vec4<f32>(0.0), 0.0);
     }
     return trace_start(start);
@@ -130,7 +131,7 @@ struct FullOutput {
 @fragment
 fn fs_classify(@builtin(position) position: vec4<f32>) {
     var start: RayStart;
-    if !wants_trace(vec2<i32>(position.xy), &start) {
+    if !wants_trace(vec2<i32>(position.xy), pyramid_layout.occupied, &start) {
         discard;
     }
 }
@@ -172,7 +173,7 @@ fn fs_trace_half(@builtin(position) position: vec4<f32>) -> HalfOutput {
     }
     let start = ray_start(texel, surface.xyz);
     let guide = vec4<f32>(start.n, -start.origin.z);
-    if !has_flag(SSR_ENABLED) || !may_hit(start.origin, start.dir) {
+    if !has_flag(SSR_ENABLED) || !may_hit(start.origin, start.dir, stored_bounds()) {
         return HalfOutput(vec4<f32>(0.0), vec4<f32>(0.0), guide);
     }
     let traced = trace_start(start);
