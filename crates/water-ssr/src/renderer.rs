@@ -24,8 +24,6 @@ pub enum FramePass {
     Clip,
     /// The planar reflection probe (only cleared unless the fallback is planar).
     Probe,
-    /// The sky into the output.
-    Sky,
     /// The water mesh into position, normal and depth.
     WaterSurface,
     /// The min-depth pyramid (empty unless the method is Hi-Z).
@@ -39,6 +37,8 @@ pub enum FramePass {
     Retrace,
     /// The water's shading into the output.
     WaterShade,
+    /// The sky into the output where there is no water.
+    Sky,
     /// The boat over the water.
     Overlay,
 }
@@ -49,13 +49,13 @@ impl FramePass {
         FramePass::Boat,
         FramePass::Clip,
         FramePass::Probe,
-        FramePass::Sky,
         FramePass::WaterSurface,
         FramePass::Pyramid,
         FramePass::Trace,
         FramePass::Upsample,
         FramePass::Retrace,
         FramePass::WaterShade,
+        FramePass::Sky,
         FramePass::Overlay,
     ];
 
@@ -270,10 +270,10 @@ impl Renderer {
         );
 
         // boat -> scene colour, normal, depth; cap -> clip depth; mirrored boat -> probe;
-        // sky -> output;
         // water surface -> position, normal, depth; scene depth -> pyramid;
         // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample -> retrace);
-        // (hit texture, scene colour, probe, sky) -> water shading -> output; boat -> output.
+        // (hit texture, scene colour, probe, sky) -> water shading -> output;
+        // sky -> output where the water's depth is empty; boat -> output.
         let t = &self.targets;
         let profiler = &self.profiler;
         let q = |p: FramePass, encoder: &mut wgpu::CommandEncoder| profiler.begin(p.name(), encoder);
@@ -295,9 +295,6 @@ impl Renderer {
         let probe_on = self.ssr.fallback == Fallback::Planar;
         self.probe.record(encoder, &self.boat, &self.probe_targets, probe_on, query.render_pass_timestamp_writes());
         profiler.end(encoder, query);
-        let query = q(FramePass::Sky, encoder);
-        self.sky.record(encoder, output, query.render_pass_timestamp_writes());
-        profiler.end(encoder, query);
 
         let debug = t.debug.as_ref().map(|d| (&d.reflection.view, &d.aux.view));
         let water =
@@ -317,6 +314,11 @@ impl Renderer {
         for query in [surface, pyramid, trace, upsample, retrace, shade] {
             profiler.end(encoder, query);
         }
+        // After the water, so that it shades only what the water left (the whole output is
+        // then written by one or the other: nothing needs clearing).
+        let query = q(FramePass::Sky, encoder);
+        self.sky.record(encoder, output, &t.output_depth.view, query.render_pass_timestamp_writes());
+        profiler.end(encoder, query);
 
         let query = q(FramePass::Overlay, encoder);
         self.boat.record_overlay(encoder, output, &t.output_depth.view, query.render_pass_timestamp_writes());

@@ -57,7 +57,9 @@ impl SkyPass {
                 buffers: &[],
             },
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
+            // On the far plane, passing "less or equal" only where the water left the depth
+            // cleared: the sky costs nothing under the water.
+            depth_stencil: Some(super::depth_state(wgpu::CompareFunction::LessEqual, false)),
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
@@ -93,12 +95,13 @@ impl SkyPass {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         output: &wgpu::TextureView,
+        water_depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("SkyPass::pass"),
-            color_attachments: &[color_attachment(output, Some(wgpu::Color::BLACK))],
-            depth_stencil_attachment: None,
+            color_attachments: &[color_attachment(output, None)],
+            depth_stencil_attachment: super::read_only_depth_attachment(water_depth),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
