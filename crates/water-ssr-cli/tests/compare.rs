@@ -62,7 +62,7 @@ const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
     ("top-down", "hiz", 0.623, 0.006, 0.375, 0.352),
     ("calm", "hiz+planar", 1.000, 0.000, 0.000, 0.005),
     ("calm", "planar", 1.000, 0.000, 0.000, 0.005),
-    ("top-down", "hiz+planar", 0.831, 0.005, 0.166, 0.292),
+    ("top-down", "hiz+planar", 0.827, 0.005, 0.170, 0.294),
     ("top-down", "planar", 0.249, 0.940, 0.351, 0.554),
 ];
 /// Margin on every figure: the test images are small, and lavapipe's rasterisation moves a
@@ -134,8 +134,9 @@ fn compare_on_calm_and_top_down() {
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map). Judged at the issue's size, 640x360, where the
     // hull's side owns pixels, beside Hi-Z alone. Measured: Hi-Z alone misses 14.9% with 0.2%
-    // false; with the fallback 3.4% and 0.3% (two contact pixels placed 0.2 m off), 186 of
-    // 239 unavoidable misses filled, none made wrong (docs/method.md).
+    // false; with the fallback 3.9% and 0.19%, 180 of 239 unavoidable misses filled, none made
+    // wrong (docs/method.md). The probe is cut at the lowest the water reaches: cut at the
+    // plane, two contact pixels were placed 0.2 m off and the false hits were 0.32%.
     let large = dir.join("top-down-640.json");
     let args = ["--suite", "top-down", "--method", "hiz,hiz+planar", "--width", "640", "--height", "360", "--json"];
     let out = compare(&[&args[..], &[large.to_str().unwrap()]].concat());
@@ -147,8 +148,8 @@ fn compare_on_calm_and_top_down() {
     let (false_alone, false_filled) = (number(alone, "false_hit_rate"), number(filled, "false_hit_rate"));
     eprintln!("top-down 640x360 hiz+planar: missed {missed:.3}, false {false_filled:.3} (hiz {false_alone:.3}), {}", filled["fallback"]);
     assert!(missed <= 0.05, "top-down with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
-    // The issue asks for no more false hits than Hi-Z alone; 0.005 is 8 of the 1600 hits.
-    assert!(false_filled <= false_alone + 0.005, "top-down with the planar fallback: false hits {false_filled:.3}, hiz {false_alone:.3}");
+    // The issue asks for no more false hits than Hi-Z alone.
+    assert!(false_filled <= false_alone, "top-down with the planar fallback: false hits {false_filled:.4}, hiz {false_alone:.4}");
     let effect = &filled["fallback"];
     let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
     assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");

@@ -250,6 +250,7 @@ impl Renderer {
                 material: &scene.material,
                 light: &light,
                 ssr: &self.ssr,
+                water_floor: scene.water.lowest_level(),
             },
         );
         self.water.prepare(

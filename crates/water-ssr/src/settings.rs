@@ -545,6 +545,12 @@ impl Default for WaterSettings {
 }
 
 impl WaterSettings {
+    /// The lowest height the surface can reach, in metres: the rest level (0) less the sum of
+    /// the waves' amplitudes (each adds at most `A sin θ` to the height).
+    pub fn lowest_level(&self) -> f32 {
+        -self.waves.iter().map(|w| w.amplitude).sum::<f32>()
+    }
+
     /// The same water with every wave amplitude set to zero: a flat mirror at y = 0.
     pub fn flat(mut self) -> Self {
         for w in &mut self.waves {

@@ -257,7 +257,8 @@ pub struct BoatUniform {
     pub mirror: [[f32; 4]; 4],
     /// Eye position used for the specular term (the mirrored eye for mirror images), w unused.
     pub lighting_eye: [f32; 4],
-    /// k_S, shininess, 1 for a mirror image (else 0), mirror plane height.
+    /// k_S, shininess, 1 for a mirror image (else 0), the height below which a mirror image
+    /// is cut (the mirror plane, unless [`Self::cut_below`] lowers it).
     pub material: [f32; 4],
 }
 
@@ -279,6 +280,12 @@ impl BoatUniform {
             lighting_eye: eye.extend(1.0).to_array(),
             material: [material.specular, material.shininess, f32::from(u8::from(mirror_plane.is_some())), mirror_plane.unwrap_or(0.0)],
         }
+    }
+
+    /// A mirror image cut below `height` instead of below its mirror plane.
+    pub fn cut_below(mut self, height: f32) -> Self {
+        self.material[3] = height;
+        self
     }
 }
 

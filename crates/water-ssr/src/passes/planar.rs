@@ -8,7 +8,7 @@ use glam::{Mat4, Vec3, Vec4};
 
 use super::{color_attachment, depth_attachment, depth_state, opaque, uniform_buffer, BoatPass};
 use crate::camera::Camera;
-use crate::settings::{Fallback, PlanarSettings, SsrSettings};
+use crate::settings::{Fallback, PlanarSettings, ProbeLookup, SsrSettings};
 use crate::targets::{Target, DEPTH_FORMAT, SCENE_COLOR_FORMAT};
 use crate::uniforms::{BoatUniform, CameraUniform, LightUniform, ProbeUniform};
 
@@ -81,6 +81,9 @@ pub struct ProbeFrame<'a> {
     pub light: &'a LightUniform,
     /// The fallback and probe settings (and the trace's thickness, reused by the lookup).
     pub ssr: &'a SsrSettings,
+    /// The lowest height the water reaches ([`crate::WaterSettings::lowest_level`]): with the
+    /// ray lookup the probe keeps what lies above it.
+    pub water_floor: f32,
 }
 
 /// Draws the mirrored boat into [`ProbeTargets`].
@@ -147,10 +150,19 @@ impl PlanarProbePass {
         let camera = CameraUniform::with_projection(frame.camera, proj, w, h);
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(&camera));
         queue.write_buffer(&self.light, 0, bytemuck::bytes_of(frame.light));
-        let boat = BoatUniform::new(frame.model, frame.camera, frame.material, Some(PROBE_PLANE));
+        // The ray lookup cuts at the lowest the water reaches, not at the plane: from a trough
+        // the reflected ray meets the hull below the plane (from above, the contact rim of
+        // `top-down`: measured, hiz+planar's false hits 0.32% -> 0.19% against Hi-Z's 0.22%,
+        // FLIP over hits 0.213 -> 0.209, no other case changed). The peers' offset lookup keeps
+        // their cut at the plane.
+        let floor = match frame.ssr.planar.lookup {
+            ProbeLookup::Ray => frame.water_floor,
+            ProbeLookup::Offset => PROBE_PLANE,
+        };
+        let boat = BoatUniform::new(frame.model, frame.camera, frame.material, Some(PROBE_PLANE)).cut_below(floor);
         queue.write_buffer(&self.boat, 0, bytemuck::bytes_of(&boat));
         let on = frame.ssr.fallback == Fallback::Planar;
-        let Some(bounds) = frame.bounds.and_then(|b| mirrored_box(frame.model, b)).filter(|_| on) else {
+        let Some(bounds) = frame.bounds.and_then(|b| mirrored_box(frame.model, b, floor)).filter(|_| on) else {
             return bytemuck::Zeroable::zeroed();
         };
         let view_proj = proj * frame.camera.view();
@@ -200,9 +212,10 @@ pub fn probe_projection(camera: &Camera, aspect: f32, ndc_scale: (f32, f32)) -> 
 }
 
 /// The world bounding box of the boat's mirror image (object-space `bounds` under `model`,
-/// reflected about [`PROBE_PLANE`]); only what lies above the plane is reflected, so the box
-/// ends at the plane. `None` when nothing of the boat is above it.
-pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3)) -> Option<(Vec3, Vec3)> {
+/// reflected about [`PROBE_PLANE`]); only what lies above `floor` (at or below the plane) is
+/// reflected, so the box ends at the floor's mirror image. `None` when nothing of the boat is
+/// above the floor.
+pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3), floor: f32) -> Option<(Vec3, Vec3)> {
     let (lo, hi) = bounds;
     let corners = (0..8).map(|i| {
         let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
@@ -213,11 +226,12 @@ pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3)) -> Option<(Vec3, Vec3)> {
         min = min.min(c.truncate());
         max = max.max(c.truncate());
     }
-    if max.y <= PROBE_PLANE {
+    let floor = floor.min(PROBE_PLANE);
+    if max.y <= floor {
         return None;
     }
     let mirror = |y: f32| 2.0 * PROBE_PLANE - y;
-    Some((Vec3::new(min.x, mirror(max.y), min.z), Vec3::new(max.x, mirror(min.y.max(PROBE_PLANE)), max.z)))
+    Some((Vec3::new(min.x, mirror(max.y), min.z), Vec3::new(max.x, mirror(min.y.max(floor)), max.z)))
 }
 
 #[cfg(test)]
@@ -225,11 +239,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_mirrored_box_ends_at_the_plane_and_flips() {
+    fn the_mirrored_box_ends_at_the_floor_and_flips() {
         let model = Mat4::from_translation(Vec3::new(1.0, -0.5, 0.0));
-        let (lo, hi) = mirrored_box(model, (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 3.0, 2.0))).unwrap();
+        let (lo, hi) = mirrored_box(model, (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 3.0, 2.0)), 0.0).unwrap();
         assert_eq!((lo, hi), (Vec3::new(0.0, -2.5, -2.0), Vec3::new(2.0, 0.0, 2.0)));
-        assert!(mirrored_box(Mat4::from_translation(Vec3::new(0.0, -5.0, 0.0)), (Vec3::ZERO, Vec3::ONE)).is_none());
+        // Cut 0.25 m below the plane: the box reaches 0.25 m above it.
+        let (_, hi) = mirrored_box(model, (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 3.0, 2.0)), -0.25).unwrap();
+        assert_eq!(hi, Vec3::new(2.0, 0.25, 2.0));
+        // A floor above the plane is the plane.
+        assert_eq!(mirrored_box(model, (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 3.0, 2.0)), 0.5).unwrap().1.y, 0.0);
+        assert!(mirrored_box(Mat4::from_translation(Vec3::new(0.0, -5.0, 0.0)), (Vec3::ZERO, Vec3::ONE), -0.25).is_none());
     }
 
     #[test]
