@@ -136,7 +136,10 @@ impl Session {
         assert!(on_path("Xvfb"), "this test needs Xvfb (Debian: apt-get install xvfb)");
         assert!(on_path("xdotool"), "this test needs xdotool (Debian: apt-get install xdotool)");
         let mut xvfb = Command::new("Xvfb")
-            .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+            // -noreset: an X server resets when its last client leaves, and the probe below is
+            // such a client; a viewer connecting during that reset was refused ("Failed to open
+            // connection to X server", seen under load).
+            .args(["-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset"])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
