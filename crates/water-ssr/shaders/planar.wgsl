@@ -204,8 +204,14 @@ fn probe_offset(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
 }
 
 // The probe's answer for the water at `p` (normal `n`, reflected ray `r`, seen from `eye`);
-// nothing where it is not `wanted` (the ray lookup skips its work there).
-fn probe_reflection(p: vec3<f32>, n: vec3<f32>, r: vec3<f32>, eye: vec3<f32>, wanted: bool) -> ProbeHit {
+// nothing where it is not `wanted` (the ray lookup skips its work there). On `flat` water the
+// mirrored ray is the eye ray, so the probe texel under the pixel is the answer: both lookups
+// read it there (the offset lookup with a normal straight up, whose shift is zero), and the
+// march, which could only land near it, is skipped.
+fn probe_reflection(p: vec3<f32>, n: vec3<f32>, r: vec3<f32>, eye: vec3<f32>, wanted: bool, flat: bool) -> ProbeHit {
+    if flat {
+        return probe_offset(p, vec3<f32>(0.0, 1.0, 0.0), eye);
+    }
     if u32(probe.params.x) == PROBE_LOOKUP_OFFSET {
         return probe_offset(p, n, eye);
     }

@@ -170,7 +170,7 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
         if flat {
             out.reflection = vec4<f32>(0.0);
         }
-        var p = probe_reflection(world, n, r, camera.eye.xyz, out.reflection.a < 1.0);
+        var p = probe_reflection(world, n, r, camera.eye.xyz, out.reflection.a < 1.0, flat);
         // With the trace on (`water.hits.w`), what it could see is its own to answer.
         let doubtful = p.color.a < PROBE_FULL_COVERAGE || trace_could_see(world + r * p.distance, r);
         if !flat && water.hits.w > 0.5 && doubtful {
