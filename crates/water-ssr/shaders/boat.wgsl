@@ -66,7 +66,8 @@ fn facing_normal(in: VertexOutput) -> vec3<f32> {
 fn lit(in: VertexOutput) -> vec4<f32> {
     // Sampled before the discard below: implicit-derivative sampling needs uniform control flow.
     let albedo = in.color * textureSample(base_color_texture, base_color_sampler, in.uv).rgb;
-    // A mirror image shows only what lies above the mirror: the part under water has no
+    // A mirror image shows only what lies above its cut (`material.w`: the mirror plane, or the
+    // lowest the water reaches for the planar probe): what no water point can see has no
     // reflection.
     if boat.material.z > 0.5 && in.world.y < boat.material.w {
         discard;

@@ -148,8 +148,8 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
 
     var out: Shaded;
     let hit = textureLoad(ssr_hit, texel, 0);
-    // The scene colour's alpha at the hit is part of the trace's weight (probe_classify
-    // reads it the same way).
+    // The scene colour's alpha at the hit is part of the trace's weight, which decides
+    // whether the probe lookup is wanted (`probe_needed`).
     if hit.z > 0.0 {
         // The scene colour is cleared to transparent black, so its alpha is the scene's
         // coverage at the (linearly filtered) hit: composite it over the sky.

@@ -129,6 +129,12 @@ pub(crate) fn fullscreen_pipeline(
     })
 }
 
+/// `targets` with nothing written: for a pipeline that shares a pass with others and writes
+/// only depth.
+pub(crate) fn untouched(targets: &[Option<wgpu::ColorTargetState>]) -> Vec<Option<wgpu::ColorTargetState>> {
+    targets.iter().map(|t| t.clone().map(|t| wgpu::ColorTargetState { write_mask: wgpu::ColorWrites::empty(), ..t })).collect()
+}
+
 /// An opaque colour target of `format`.
 pub(crate) fn opaque(format: wgpu::TextureFormat) -> Option<wgpu::ColorTargetState> {
     Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })

@@ -90,7 +90,9 @@ impl SkyPass {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
     }
 
-    /// Clears `output` and fills it with the sky.
+    /// Draws the sky into `output` where `water_depth` (`Depth32Float`, read only) is still at
+    /// the far plane, leaving every other pixel as it is: the caller has written those (the
+    /// renderer's water shading covers exactly the pixels with water depth).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,

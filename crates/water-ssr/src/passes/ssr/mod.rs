@@ -11,7 +11,7 @@ use wgpu::util::DeviceExt;
 use crate::context::Capabilities;
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, texel_view, texture_entry_for,
-    uniform_buffer, uniform_entry, Coverage, DepthReads,
+    uniform_buffer, uniform_entry, untouched, Coverage, DepthReads,
 };
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
 use crate::shaders::StorageArray;
@@ -171,8 +171,7 @@ impl TracePipelines {
     ) -> Self {
         let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
         // The trace's attachments, left untouched: the classification shares its pass.
-        let untouched = |format| Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::empty() });
-        let classify_targets = [untouched(HIT_FORMAT), untouched(FETCH_FORMAT)];
+        let classify_targets = untouched(&full_targets);
         let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
         let shader = |label: String, source: String| {
             device
@@ -516,7 +515,8 @@ impl NoTriangles {
 enum Depth<'a> {
     /// Read only, for a [`Coverage::Depth`] pipeline.
     Test(&'a wgpu::TextureView),
-    /// Cleared to the far plane and written, for a [`Coverage::WritesMask`] pipeline.
+    /// Cleared to the far plane and written, for a [`Coverage::WritesMask`] pipeline or a
+    /// [`Coverage::Marks`] one followed by [`Coverage::Depth`] ones in the same pass.
     Clear(&'a wgpu::TextureView),
 }
 

@@ -3,7 +3,7 @@
 
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
-    texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads,
+    texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads,
 };
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
@@ -45,10 +45,17 @@ pub struct ShadeGroups {
     wanted: wgpu::BindGroup,
 }
 
-/// A shading pass's colour attachments: the output, the debug outputs, how the debug and
-/// "wanted" ones load, and the "wanted" target.
-type ShadeColors<'a> =
-    (&'a wgpu::TextureView, Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>, Option<wgpu::Color>, Option<&'a wgpu::TextureView>);
+/// A shading pass's colour attachments, in the order of its pipelines' targets.
+struct ShadeColors<'a> {
+    /// The output (loaded).
+    color: &'a wgpu::TextureView,
+    /// The reflection layer and trace data, if written.
+    debug: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
+    /// Where the lookup is wanted, if written (the first pass with the fallback on).
+    wanted: Option<&'a wgpu::TextureView>,
+    /// The debug and "wanted" targets' clear colour; `None` loads them.
+    clear: Option<wgpu::Color>,
+}
 
 /// The shading's attachments besides the output and the debug outputs.
 pub struct ShadeTargets<'a> {
@@ -186,11 +193,8 @@ impl WaterShadePass {
         let main_targets = vec![opaque(output_format)];
         let debug_targets = vec![opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
         let marking = |targets: &[Option<wgpu::ColorTargetState>]| [targets, &[opaque(PROBE_WANTED_FORMAT)]].concat();
-        let untouched = |targets: &[Option<wgpu::ColorTargetState>]| -> Vec<Option<wgpu::ColorTargetState>> {
-            targets.iter().map(|t| t.clone().map(|t| wgpu::ColorTargetState { write_mask: wgpu::ColorWrites::empty(), ..t })).collect()
-        };
-        // Each pipeline pair: its module, its entries and its targets, into the output and with
-        // the debug outputs.
+        // Every shading entry comes as a pair, into the output and with the debug outputs
+        // (`ShadePipelines`), so each pipeline here is built twice.
         type Targets = Vec<Option<wgpu::ColorTargetState>>;
         let pipelines_over = |layout: &wgpu::PipelineLayout,
                               name: &str,
@@ -243,7 +247,7 @@ impl WaterShadePass {
         }
     }
 
-    /// The bind group over `inputs`.
+    /// The bind groups over `inputs`: the shading's inputs, and the "wanted" texture alone.
     pub fn bind(&self, device: &wgpu::Device, inputs: &ShadeInputs<'_>) -> ShadeGroups {
         let view = wgpu::BindingResource::TextureView;
         let mut entries = vec![
@@ -318,42 +322,45 @@ impl WaterShadePass {
         let input = [&groups.input];
         if !self.probe_on {
             let draws = [&self.without_probe];
-            self.shade_pass(encoder, "WaterShadePass::pass", &input, (color, debug, clear, None), water, &draws, first);
+            let colors = ShadeColors { color, debug, wanted: None, clear };
+            self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, water, &draws, first);
             return;
         }
         let p = &self.with_probe;
-        let colors = (color, debug, clear, Some(targets.wanted));
+        let colors = ShadeColors { color, debug, wanted: Some(targets.wanted), clear };
         self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, water, &[&p.marking], first);
         let mask = depth_attachment(targets.mask, true);
         let groups = [&groups.input, &groups.wanted];
         let draws = [&p.classify, &p.marked];
-        self.shade_pass(encoder, "WaterShadePass::fallback_pass", &groups, (color, debug, None, None), mask, &draws, second);
+        let colors = ShadeColors { color, debug, wanted: None, clear: None };
+        self.shade_pass(encoder, "WaterShadePass::fallback_pass", &groups, colors, mask, &draws, second);
     }
 
-    /// One render pass drawing `draws` in turn over `color`, `debug` and `wanted` (those two
-    /// cleared to `clear` or, with `None`, loaded), with `groups` bound from group 1 on.
+    /// One render pass drawing `draws` in turn over `colors`, with `groups` bound from group 1
+    /// on.
     #[allow(clippy::too_many_arguments)]
     fn shade_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         label: &str,
         groups: &[&wgpu::BindGroup],
-        (color, debug, clear, wanted): ShadeColors<'_>,
+        colors: ShadeColors<'_>,
         depth: Option<wgpu::RenderPassDepthStencilAttachment<'_>>,
         draws: &[&ShadePipelines],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let mut colors = vec![color_attachment(color, None)];
-        if let Some((reflection, aux)) = debug {
-            colors.push(color_attachment(reflection, clear));
-            colors.push(color_attachment(aux, clear));
+        let debug = colors.debug.is_some();
+        let mut attachments = vec![color_attachment(colors.color, None)];
+        if let Some((reflection, aux)) = colors.debug {
+            attachments.push(color_attachment(reflection, colors.clear));
+            attachments.push(color_attachment(aux, colors.clear));
         }
-        if let Some(wanted) = wanted {
-            colors.push(color_attachment(wanted, clear));
+        if let Some(wanted) = colors.wanted {
+            attachments.push(color_attachment(wanted, colors.clear));
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
-            color_attachments: &colors,
+            color_attachments: &attachments,
             depth_stencil_attachment: depth,
             timestamp_writes: timestamps,
             occlusion_query_set: None,
@@ -364,7 +371,7 @@ impl WaterShadePass {
             pass.set_bind_group(index as u32 + 1, *group, &[]);
         }
         for pipelines in draws {
-            pass.set_pipeline(pipelines.get(debug.is_some()));
+            pass.set_pipeline(pipelines.get(debug));
             pass.draw(0..3, 0..1);
         }
     }
