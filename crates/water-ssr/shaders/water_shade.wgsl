@@ -39,8 +39,8 @@
 const FLAT_WATER: f32 = 1e-4;
 
 // Off flat water and beside the trace, the probe answers only where its filtered coverage
-// is at least this, its texels covered all round the lookup: its outline is a texel coarser
-// than the screen's and seen from the mirrored eye, and where it was partly covered its
+// is at least this, its texels covered all round the lookup: its outline is quantised to its
+// texels as the mirrored eye sees it, and where it was partly covered its
 // answer was wrong more often than right (measured over `compare --suite all`: 22 false hits
 // against 14 right fills; docs/method.md, "The planar fallback").
 const PROBE_FULL_COVERAGE: f32 = 0.999;

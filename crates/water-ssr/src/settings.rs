@@ -309,8 +309,8 @@ pub struct PlanarSettings {
     pub scale: f32,
     /// How far the probe's frustum reaches past the screen on each side, as a fraction of the
     /// screen's half-size in NDC, in [0, 2]: waves tilt reflected rays toward points the
-    /// camera's own frustum, mirrored, would not hold. The probe's texels spread over the
-    /// widened frustum, so a larger margin also coarsens it.
+    /// camera's own frustum, mirrored, would not hold. The margin is a border of whole texels
+    /// of the screen's size (at `scale` 1): cost, the probe's pixels grow by `(1 + margin)^2`.
     pub margin: f32,
     /// [`ProbeLookup::Ray`]: march steps along the mirrored ray inside the mirrored boat's
     /// bounding box, in 1..=64, then half as many bisection steps. Cost: one probe-depth fetch
