@@ -153,10 +153,9 @@ struct HalfOutput {
     @location(2) guide: vec4<f32>,
 };
 
-// One ray per 2x2 block, from its first pixel of visible water; the guide is written for
-// every block with water, traced or not.
-@fragment
-fn fs_trace_half(@builtin(position) position: vec4<f32>) -> HalfOutput {
+// The ray of the 2x2 block at half-resolution texel `position`: from its first pixel of
+// visible water; discarded where the block has none.
+fn half_block_start(position: vec4<f32>) -> RayStart {
     let size = vec2<i32>(screen_size());
     let block = vec2<i32>(position.xy) * 2;
     var texel = block;
@@ -171,11 +170,35 @@ fn fs_trace_half(@builtin(position) position: vec4<f32>) -> HalfOutput {
     if surface.w < 0.5 {
         discard;
     }
-    let start = ray_start(texel, surface.xyz);
-    let guide = vec4<f32>(start.n, -start.origin.z);
-    if !has_flag(SSR_ENABLED) || !may_hit(start.origin, start.dir, stored_bounds()) {
-        return HalfOutput(vec4<f32>(0.0), vec4<f32>(0.0), guide);
+    return ray_start(texel, surface.xyz);
+}
+
+fn guide_of(start: RayStart) -> vec4<f32> {
+    return vec4<f32>(start.n, -start.origin.z);
+}
+
+// The half-resolution trace's pass draws three times: this classification marks its mask
+// where the block's ray may hit (as fs_classify does at full resolution), fs_guide_half
+// writes the guide of the other water blocks, and fs_trace_half traces the marked ones. The
+// upsample weighs every water block's sample by its guide, traced or not.
+@fragment
+fn fs_classify_half(@builtin(position) position: vec4<f32>) {
+    let start = half_block_start(position);
+    if !has_flag(SSR_ENABLED) || !may_hit(start.origin, start.dir, pyramid_layout.occupied) {
+        discard;
     }
+}
+
+// The blocks fs_classify_half left unmarked: a miss, no fetches, and the guide.
+@fragment
+fn fs_guide_half(@builtin(position) position: vec4<f32>) -> HalfOutput {
+    return HalfOutput(vec4<f32>(0.0), vec4<f32>(0.0), guide_of(half_block_start(position)));
+}
+
+// One ray per marked 2x2 block.
+@fragment
+fn fs_trace_half(@builtin(position) position: vec4<f32>) -> HalfOutput {
+    let start = half_block_start(position);
     let traced = trace_start(start);
-    return HalfOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0), guide);
+    return HalfOutput(traced.hit, vec4<f32>(traced.fetches, 0.0, 0.0, 0.0), guide_of(start));
 }

@@ -17,18 +17,23 @@
 //
 // Where the samples that count do not agree (some hit and some miss, at the reflection's
 // outline; or they hit different surfaces, where the hit distance jumps), or where none counts
-// (a depth edge), no blend of them is right: the pixel is marked (depth 0 in the retrace mask,
-// which is cleared to 1), and the retrace pass, depth-tested against the mask, traces just
-// those pixels again at full resolution with the trace pass's own code. They are a few
-// percent of the pixels. A separate, depth-tested pass rather than a branch: llvmpipe runs a
-// branch's code for every pixel of a block, and rejects a block by depth before shading it.
-// Needs ssr/trace.wgsl and all it needs.
+// (a depth edge), no blend of them is right: the pixel is marked in the "retrace wanted"
+// target, and the retrace pass marks its mask from that one texel and traces just those
+// pixels again at full resolution with the trace pass's own code. They are a few percent of
+// the pixels. A separate, depth-tested pass rather than a branch: llvmpipe runs a branch's
+// code for every pixel of a block, and rejects a block by depth before shading it.
+//
+// The upsample itself runs only where the trace's classification (fs_classify, drawn first in
+// its pass) finds a ray that may hit: elsewhere the full-resolution trace would find nothing
+// either, and the targets keep their cleared miss. Needs ssr/trace.wgsl and all it needs.
 
 // Half resolution: hit UV, confidence, distance; fetches; traced normal (xyz) and view depth
 // (w, 0 where no water was traced).
 @group(2) @binding(0) var half_hit: texture_2d<f32>;
 @group(2) @binding(1) var half_fetches: texture_2d<f32>;
 @group(2) @binding(2) var half_guide: texture_2d<f32>;
+// The upsample's "retrace wanted" output, read by the retrace pass's classification.
+@group(3) @binding(0) var retrace_wanted: texture_2d<f32>;
 
 // Distance from this pixel's tangent plane, as a fraction of its view depth, at which a
 // sample's weight reaches zero.
@@ -95,9 +100,14 @@ fn uv_gradient(h: array<vec4<f32>, 4>) -> array<vec2<f32>, 2> {
 struct UpsampleOutput {
     @location(0) hit: vec4<f32>,
     @location(1) fetches: vec4<f32>,
-    // 0: trace this pixel again; 1: blended.
-    @builtin(frag_depth) retrace_mask: f32,
+    // 1: trace this pixel again; 0: blended.
+    @location(2) retrace: vec4<f32>,
 };
+
+// What the upsample writes where no blend is right: a miss, the shared fetches, a retrace.
+fn retrace_wanted_output(fetches: f32) -> UpsampleOutput {
+    return UpsampleOutput(vec4<f32>(0.0), vec4<f32>(fetches, 0.0, 0.0, 0.0), vec4<f32>(1.0));
+}
 
 @fragment
 fn fs_upsample(@builtin(position) position: vec4<f32>) -> UpsampleOutput {
@@ -157,7 +167,7 @@ fn fs_upsample(@builtin(position) position: vec4<f32>) -> UpsampleOutput {
     // One ray serves the four pixels of its 2x2 block: a quarter of its fetches each.
     let shared_fetches = 0.25 * sum.fetches / max(sum.weight, 1e-6);
     if !agree || sum.weight <= 1e-4 {
-        return UpsampleOutput(vec4<f32>(0.0), vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 0.0);
+        return retrace_wanted_output(shared_fetches);
     }
     var result = vec4<f32>(0.0);
     let confidence = sum.hit.z;
@@ -165,11 +175,11 @@ fn fs_upsample(@builtin(position) position: vec4<f32>) -> UpsampleOutput {
         result = vec4<f32>(sum.hit.xy / confidence, confidence / sum.weight, sum.hit.w / confidence);
         let checked = exact_upsampled(texel, surface.xyz, result);
         if checked.hit.z < 0.0 {
-            return UpsampleOutput(vec4<f32>(0.0), vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 0.0);
+            return retrace_wanted_output(shared_fetches);
         }
-        return UpsampleOutput(checked.hit, vec4<f32>(shared_fetches + checked.fetches, 0.0, 0.0, 0.0), 1.0);
+        return UpsampleOutput(checked.hit, vec4<f32>(shared_fetches + checked.fetches, 0.0, 0.0, 0.0), vec4<f32>(0.0));
     }
-    return UpsampleOutput(result, vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), 1.0);
+    return UpsampleOutput(result, vec4<f32>(shared_fetches, 0.0, 0.0, 0.0), vec4<f32>(0.0));
 }
 
 // The blended hit `blend` checked with this pixel's own reflected ray against the triangles
@@ -191,6 +201,15 @@ fn exact_upsampled(texel: vec2<i32>, world: vec3<f32>, blend: vec4<f32>) -> Trac
         return Traced(vec4<f32>(0.0, 0.0, -1.0, 0.0), f32(e.fetches));
     }
     return Traced(vec4<f32>(exact_hit_uv(ray, e), blend.z, e.distance), f32(e.fetches));
+}
+
+// The retrace pass's classification: marks its mask (the pipeline writes the near plane where
+// it does not discard) where the upsample wanted a retrace.
+@fragment
+fn fs_retrace_classify(@builtin(position) position: vec4<f32>) {
+    if textureLoad(retrace_wanted, vec2<i32>(position.xy), 0).x < 0.5 {
+        discard;
+    }
 }
 
 // The marked pixels, traced at full resolution. Their fetches are the retrace's alone: the

@@ -81,21 +81,20 @@ pub(crate) fn compute_pipeline(
 /// Which pixels a full-screen pass shades, and its depth attachment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Coverage {
-    /// Every pixel; no depth attachment.
-    All,
     /// Only where the attached depth is nearer than the far plane: the triangle lies on the
     /// far plane (`fullscreen.wgsl`) and passes a "greater" test there, so the other pixels
     /// are rejected before their fragment shader runs. With the water's depth attached (read
     /// only, [`read_only_depth_attachment`]) that is where water was drawn.
     Depth,
-    /// Every pixel, writing the fragment shader's depth (a mask for a later
-    /// [`Coverage::Depth`] pass).
-    WritesMask,
     /// Marks a mask for a later [`Coverage::Depth`] pass drawn over it: the triangle lies on
     /// the near plane (`FULLSCREEN_DEPTH` = 0) and is written wherever the fragment shader
     /// does not discard, with no depth from the shader (on llvmpipe a shader's own depth
     /// output costs several times the test it feeds).
     Marks,
+    /// Only where a mask that a [`Coverage::Marks`] pipeline drew earlier in the pass is
+    /// unmarked (still the far plane): the triangle lies on the far plane and passes a
+    /// "less or equal" test there.
+    Unmarked,
 }
 
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
@@ -117,11 +116,12 @@ pub(crate) fn fullscreen_pipeline(
         layout: Some(layout),
         vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: options.clone(), buffers: &[] },
         primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: match coverage {
-            Coverage::All => None,
-            Coverage::Depth => Some(depth_state(wgpu::CompareFunction::Greater, false)),
-            Coverage::WritesMask | Coverage::Marks => Some(depth_state(wgpu::CompareFunction::Always, true)),
-        },
+        depth_stencil: Some(match coverage {
+            Coverage::Depth => depth_state(wgpu::CompareFunction::Greater, false),
+            Coverage::Unmarked => depth_state(wgpu::CompareFunction::LessEqual, false),
+            Coverage::Marks => depth_state(wgpu::CompareFunction::Always, true),
+        }),
+
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: options, targets }),
         multiview_mask: None,

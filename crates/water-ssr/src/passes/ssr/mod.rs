@@ -26,6 +26,8 @@ pub const FETCH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// Format of [`HalfTargets::guide`]: the traced pixel's water normal (xyz) and view depth
 /// (w, 0 where no water was traced), which the upsample compares against.
 pub const GUIDE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Format of the upsample's "retrace wanted" target (1 where no blend was right).
+pub const RETRACE_WANTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
 
 /// The trace's storage buffers (group 1): the depth pyramid and the exact test's mesh. On a
 /// device without storage buffers (WebGL2) the layout has none of them and the modules
@@ -106,7 +108,11 @@ pub struct SsrTargets {
     /// before shading (llvmpipe) the other pixels never run its code (`docs/method.md`,
     /// "The trace pass").
     pub trace_mask: Target,
-    /// Depth 0 where the upsample found no blend of the half-resolution samples right, 1
+    /// [`RETRACE_WANTED_FORMAT`]: 1 where the upsample found no blend of the
+    /// half-resolution samples right, written by the upsample and read by the retrace's
+    /// classification.
+    pub retrace_wanted: Target,
+    /// Depth 0 where the retrace's classification found [`SsrTargets::retrace_wanted`] set, 1
     /// (the far plane) elsewhere: the retrace's depth test passes only there, so on a
     /// rasteriser that tests depth before shading, only those pixels pay for a trace.
     pub retrace_mask: Target,
@@ -115,6 +121,9 @@ pub struct SsrTargets {
     input_group: wgpu::BindGroup,
     /// The upsample's own inputs, [`HalfTargets`] (it reads the trace's too).
     upsample_group: wgpu::BindGroup,
+    /// [`SsrTargets::retrace_wanted`], for the retrace's classification alone (the upsample
+    /// writes it, so it cannot be in the upsample's group).
+    retrace_group: wgpu::BindGroup,
 }
 
 /// What the half-resolution trace writes, one texel per 2x2 pixels (sizes rounded up).
@@ -125,6 +134,9 @@ pub struct HalfTargets {
     pub fetches: Target,
     /// The traced pixel's normal and view depth ([`GUIDE_FORMAT`]).
     pub guide: Target,
+    /// Depth 0 where the block's ray may hit ([`MethodPipelines::half_classify`]), 1
+    /// elsewhere: the half-resolution [`SsrTargets::trace_mask`].
+    pub mask: Target,
 }
 
 /// Timestamp writes of the trace's four passes.
@@ -142,15 +154,34 @@ pub struct SsrTimestamps<'a> {
 
 /// One method's pipelines: the trace into the full-resolution targets, after the
 /// classification that marks where it runs, or into [`HalfTargets`]; the upsample from
-/// those, which marks the pixels it cannot blend in [`SsrTargets::retrace_mask`]; and the
-/// full-resolution retrace of the marked pixels.
+/// those, after the same classification, which marks the pixels it cannot blend in
+/// [`SsrTargets::retrace_wanted`]; and the full-resolution retrace of those pixels, after a
+/// classification that marks them in [`SsrTargets::retrace_mask`].
 struct MethodPipelines {
     /// Writes [`SsrTargets::trace_mask`] (and no colour): the pixels whose ray may hit.
     classify: wgpu::RenderPipeline,
     full: wgpu::RenderPipeline,
+    /// Writes [`HalfTargets::mask`]: the blocks whose ray may hit.
+    half_classify: wgpu::RenderPipeline,
+    /// The guide of the blocks [`MethodPipelines::half_classify`] left unmarked.
+    half_guide: wgpu::RenderPipeline,
     half: wgpu::RenderPipeline,
+    /// [`MethodPipelines::classify`] in the upsample's pass.
+    upsample_classify: wgpu::RenderPipeline,
     upsample: wgpu::RenderPipeline,
+    /// Writes [`SsrTargets::retrace_mask`] where [`SsrTargets::retrace_wanted`] is set.
+    retrace_classify: wgpu::RenderPipeline,
     retrace: wgpu::RenderPipeline,
+}
+
+/// The pipeline layouts of the trace's passes.
+struct TraceLayouts<'a> {
+    /// The trace: groups 0 and 1.
+    trace: &'a wgpu::PipelineLayout,
+    /// The upsample: the trace's groups and [`HalfTargets`] (group 2).
+    upsample: &'a wgpu::PipelineLayout,
+    /// The retrace: the upsample's groups and [`SsrTargets::retrace_wanted`] (group 3).
+    retrace: &'a wgpu::PipelineLayout,
 }
 
 /// The trace pipelines of every tracing method, named; Hi-Z's only with compute.
@@ -161,18 +192,15 @@ struct TracePipelines {
 }
 
 impl TracePipelines {
-    /// Every method's pipelines that `capabilities` can run: the traces over `trace_layout`,
-    /// the upsamples over `upsample_layout`.
-    fn new(
-        device: &wgpu::Device,
-        capabilities: Capabilities,
-        trace_layout: &wgpu::PipelineLayout,
-        upsample_layout: &wgpu::PipelineLayout,
-    ) -> Self {
+    /// Every method's pipelines that `capabilities` can run, over `layouts`.
+    fn new(device: &wgpu::Device, capabilities: Capabilities, layouts: TraceLayouts<'_>) -> Self {
         let full_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT)];
         // The trace's attachments, left untouched: the classification shares its pass.
         let classify_targets = untouched(&full_targets);
         let half_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(GUIDE_FORMAT)];
+        let upsample_targets = [opaque(HIT_FORMAT), opaque(FETCH_FORMAT), opaque(RETRACE_WANTED_FORMAT)];
+        let upsample_classify_targets = untouched(&upsample_targets);
+        let (trace_layout, upsample_layout, retrace_layout) = (layouts.trace, layouts.upsample, layouts.retrace);
         let shader = |label: String, source: String| {
             device
                 .create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&label), source: wgpu::ShaderSource::Wgsl(source.into()) })
@@ -192,22 +220,56 @@ impl TracePipelines {
                     Coverage::Marks,
                 ),
                 full: fullscreen_pipeline(device, &label("full"), trace_layout, &trace, "fs_trace_full", &full_targets, Coverage::Depth),
-                // Half-size targets: the full-size water depth cannot be attached.
-                half: fullscreen_pipeline(device, &label("half"), trace_layout, &trace, "fs_trace_half", &half_targets, Coverage::All),
-                // It writes the retrace mask as its depth, so it cannot also test the water's.
+                half_classify: fullscreen_pipeline(
+                    device,
+                    &label("half_classify"),
+                    trace_layout,
+                    &trace,
+                    "fs_classify_half",
+                    &untouched(&half_targets),
+                    Coverage::Marks,
+                ),
+                half_guide: fullscreen_pipeline(
+                    device,
+                    &label("half_guide"),
+                    trace_layout,
+                    &trace,
+                    "fs_guide_half",
+                    &half_targets,
+                    Coverage::Unmarked,
+                ),
+                half: fullscreen_pipeline(device, &label("half"), trace_layout, &trace, "fs_trace_half", &half_targets, Coverage::Depth),
+                upsample_classify: fullscreen_pipeline(
+                    device,
+                    &label("upsample_classify"),
+                    upsample_layout,
+                    &upsample,
+                    "fs_classify",
+                    &upsample_classify_targets,
+                    Coverage::Marks,
+                ),
                 upsample: fullscreen_pipeline(
                     device,
                     &label("upsample"),
                     upsample_layout,
                     &upsample,
                     "fs_upsample",
-                    &full_targets,
-                    Coverage::WritesMask,
+                    &upsample_targets,
+                    Coverage::Depth,
+                ),
+                retrace_classify: fullscreen_pipeline(
+                    device,
+                    &label("retrace_classify"),
+                    retrace_layout,
+                    &upsample,
+                    "fs_retrace_classify",
+                    &classify_targets,
+                    Coverage::Marks,
                 ),
                 retrace: fullscreen_pipeline(
                     device,
                     &label("retrace"),
-                    upsample_layout,
+                    retrace_layout,
                     &upsample,
                     "fs_retrace",
                     &full_targets,
@@ -241,6 +303,7 @@ pub struct SsrPass {
     input_layout: wgpu::BindGroupLayout,
     pipelines: TracePipelines,
     upsample_layout: wgpu::BindGroupLayout,
+    retrace_layout: wgpu::BindGroupLayout,
     /// `None` without compute.
     pyramid: Option<DepthPyramidPass>,
     no_normal: wgpu::TextureView,
@@ -300,9 +363,17 @@ impl SsrPass {
                 texture_entry_for(fragment, 2, unfilterable, d2),
             ],
         });
-        let trace_layout = layout("SsrPass::trace_layout", &[&uniform_layout, &input_layout]);
-        let upsample_pipeline_layout = layout("SsrPass::upsample_pipeline_layout", &[&uniform_layout, &input_layout, &upsample_layout]);
-        let pipelines = TracePipelines::new(device, capabilities, &trace_layout, &upsample_pipeline_layout);
+        let retrace_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("SsrPass::retrace_layout"),
+            entries: &[texture_entry_for(fragment, 0, unfilterable, d2)],
+        });
+        let groups = [&uniform_layout, &input_layout, &upsample_layout, &retrace_layout];
+        let layouts = TraceLayouts {
+            trace: &layout("SsrPass::trace_layout", &groups[..2]),
+            upsample: &layout("SsrPass::upsample_pipeline_layout", &groups[..3]),
+            retrace: &layout("SsrPass::retrace_pipeline_layout", &groups),
+        };
+        let pipelines = TracePipelines::new(device, capabilities, layouts);
         Self {
             depth,
             camera,
@@ -311,6 +382,7 @@ impl SsrPass {
             input_layout,
             pipelines,
             upsample_layout,
+            retrace_layout,
             pyramid: capabilities.compute.then(|| DepthPyramidPass::new(device)),
             // A zero normal: the back-face test's dot product is then 0 and refuses nothing.
             no_normal: texel_view(device, "SsrPass::no_normal", wgpu::TextureFormat::Rgba16Float, wgpu::TextureUsages::empty()),
@@ -332,9 +404,12 @@ impl SsrPass {
             hit: Target::with_usage(device, "HalfTargets::hit", half_size, HIT_FORMAT, usage),
             fetches: Target::with_usage(device, "HalfTargets::fetches", half_size, FETCH_FORMAT, usage),
             guide: Target::with_usage(device, "HalfTargets::guide", half_size, GUIDE_FORMAT, usage),
+            mask: Target::with_usage(device, "HalfTargets::mask", half_size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT),
         };
         let mask = |label| Target::with_usage(device, label, size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let retrace_mask = mask("SsrTargets::retrace_mask");
+        let wanted_usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let retrace_wanted = Target::with_usage(device, "SsrTargets::retrace_wanted", size, RETRACE_WANTED_FORMAT, wanted_usage);
         let trace_mask = mask("SsrTargets::trace_mask");
         const CHECKED: &str = "sizes are checked against the device limits";
         let pyramid = self.pyramid.as_ref().map(|p| p.pyramid(device, inputs.scene_depth, size).expect(CHECKED));
@@ -400,7 +475,25 @@ impl SsrPass {
                 wgpu::BindGroupEntry { binding: 2, resource: view(&half.guide.view) },
             ],
         });
-        SsrTargets { hit, fetches, pyramid, pyramid_layout, half, trace_mask, retrace_mask, uniform_group, input_group, upsample_group }
+        let retrace_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("SsrTargets::retrace_group"),
+            layout: &self.retrace_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: view(&retrace_wanted.view) }],
+        });
+        SsrTargets {
+            hit,
+            fetches,
+            pyramid,
+            pyramid_layout,
+            half,
+            trace_mask,
+            retrace_wanted,
+            retrace_mask,
+            uniform_group,
+            input_group,
+            upsample_group,
+            retrace_group,
+        }
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
@@ -418,9 +511,10 @@ impl SsrPass {
     /// resolution, the upsample and the retrace. Passes that have nothing to do are recorded empty when they
     /// carry timestamps, so that every pass is always timed. With SSR off the trace still
     /// clears its outputs, so shading sees misses; so does a method the device cannot run
-    /// (Hi-Z without compute, which [`crate::Renderer`] refuses). The full-resolution trace
-    /// runs only where its classification, drawn first in the same pass, found a ray to follow
-    /// ([`SsrTargets::trace_mask`]).
+    /// (Hi-Z without compute, which [`crate::Renderer`] refuses). The trace and the
+    /// upsample run only where a classification, drawn first in the same pass, found a ray to
+    /// follow ([`SsrTargets::trace_mask`], [`HalfTargets::mask`]), the retrace only where the
+    /// upsample asked for it ([`SsrTargets::retrace_wanted`]).
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>) {
         match (&self.pyramid, &targets.pyramid) {
             (Some(pass), Some(pyramid)) if self.enabled && self.method == TraceMethod::HiZ => {
@@ -462,19 +556,24 @@ impl SsrPass {
             attachments.push(color_attachment(&targets.half.guide.view, clear));
         }
         let groups = [&targets.uniform_group, &targets.input_group];
-        let trace = pipelines.map(|p| if half { vec![&p.half] } else { vec![&p.classify, &p.full] });
+        let trace = pipelines.map(|p| if half { vec![&p.half_classify, &p.half_guide, &p.half] } else { vec![&p.classify, &p.full] });
         let draw = trace.as_deref().map(|t| (t, &groups[..]));
-        let depth = if half { None } else { Some(Depth::Clear(&targets.trace_mask.view)) };
+        let mask = if half { &targets.half.mask } else { &targets.trace_mask };
+        let depth = Some(Depth::Clear(&mask.view));
         fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, draw, timestamps.trace);
         if let (true, Some(pipelines)) = (half, pipelines) {
-            let groups = [&targets.uniform_group, &targets.input_group, &targets.upsample_group];
-            let attachments = [color_attachment(&targets.hit.view, clear), color_attachment(&targets.fetches.view, clear)];
-            let mask = Some(Depth::Clear(&targets.retrace_mask.view));
-            let upsample = Some((&[&pipelines.upsample][..], &groups[..]));
+            let groups = [&targets.uniform_group, &targets.input_group, &targets.upsample_group, &targets.retrace_group];
+            let attachments = [
+                color_attachment(&targets.hit.view, clear),
+                color_attachment(&targets.fetches.view, clear),
+                color_attachment(&targets.retrace_wanted.view, clear),
+            ];
+            let mask = Some(Depth::Clear(&targets.trace_mask.view));
+            let upsample = Some((&[&pipelines.upsample_classify, &pipelines.upsample][..], &groups[..3]));
             fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, upsample, timestamps.upsample);
             let attachments = [color_attachment(&targets.hit.view, None), color_attachment(&targets.fetches.view, None)];
-            let mask = Some(Depth::Test(&targets.retrace_mask.view));
-            let retrace = Some((&[&pipelines.retrace][..], &groups[..]));
+            let mask = Some(Depth::Clear(&targets.retrace_mask.view));
+            let retrace = Some((&[&pipelines.retrace_classify, &pipelines.retrace][..], &groups[..]));
             fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, retrace, timestamps.retrace);
             return;
         }
@@ -515,8 +614,8 @@ impl NoTriangles {
 enum Depth<'a> {
     /// Read only, for a [`Coverage::Depth`] pipeline.
     Test(&'a wgpu::TextureView),
-    /// Cleared to the far plane and written, for a [`Coverage::WritesMask`] pipeline or a
-    /// [`Coverage::Marks`] one followed by [`Coverage::Depth`] ones in the same pass.
+    /// Cleared to the far plane and written, for a [`Coverage::Marks`] pipeline followed by
+    /// [`Coverage::Depth`] ones in the same pass.
     Clear(&'a wgpu::TextureView),
 }
 
