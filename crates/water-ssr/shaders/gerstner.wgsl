@@ -5,6 +5,13 @@
 // The functions read the including module's `water` uniform directly. Passed by value, the
 // 320-byte struct is copied into every invocation and its waves indexed from that private
 // copy, which on llvmpipe made the per-pixel normal cost 5x the rest of the surface pass.
+//
+// They sum `WAVE_COUNT` waves, an override constant that the surface pass sets to the live
+// count (one pipeline per count, `passes/water/surface.rs`): with a constant trip count the
+// loops unroll and every wave is read at a constant index, which took the surface pass from
+// 54-59 to 39-43 ms at 1280x720 on llvmpipe (the default four waves). The default, MAX_WAVES,
+// is right for any count (the waves past the live ones are zero), only slower.
+override WAVE_COUNT: u32 = MAX_WAVES;
 
 struct Wave {
     // x, y: unit direction in XZ; z: amplitude A; w: wave number k.
@@ -15,6 +22,7 @@ struct Wave {
 
 struct Water {
     waves: array<Wave, MAX_WAVES>,
+    // The live count (the passes sum WAVE_COUNT waves).
     wave_count: u32,
     time: f32,
     reflectivity: f32,
@@ -40,7 +48,7 @@ fn wave_fade(k: f32, cell: f32) -> f32 {
 
 fn gerstner_position(xz: vec2<f32>, cell: f32) -> vec3<f32> {
     var p = vec3<f32>(xz.x, 0.0, xz.y);
-    for (var i = 0u; i < water.wave_count; i++) {
+    for (var i = 0u; i < WAVE_COUNT; i++) {
         let w = water.waves[i];
         let theta = w.dir_amp_k.w * dot(w.dir_amp_k.xy, xz) - w.omega_q.x * water.time;
         let c = cos(theta);
@@ -55,7 +63,7 @@ fn gerstner_position(xz: vec2<f32>, cell: f32) -> vec3<f32> {
 fn gerstner_normal(xz: vec2<f32>) -> vec3<f32> {
     var dx = vec3<f32>(1.0, 0.0, 0.0);
     var dz = vec3<f32>(0.0, 0.0, 1.0);
-    for (var i = 0u; i < water.wave_count; i++) {
+    for (var i = 0u; i < WAVE_COUNT; i++) {
         let w = water.waves[i];
         let d = w.dir_amp_k.xy;
         let theta = w.dir_amp_k.w * dot(d, xz) - w.omega_q.x * water.time;

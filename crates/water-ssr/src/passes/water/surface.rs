@@ -9,6 +9,7 @@ use crate::scene::{GridShape, MeshView};
 use crate::passes::{
     color_attachment, depth_attachment, depth_state, opaque, texture_entry_for, uniform_buffer, uniform_entry, DepthReads,
 };
+use crate::settings::MAX_WAVES;
 use crate::targets::{NORMAL_FORMAT, POSITION_FORMAT};
 use crate::uniforms::{CameraUniform, WaterUniform};
 
@@ -24,6 +25,9 @@ struct MeshIndices {
 /// as float ([`crate::shaders::depth_reads`]).
 pub const DEPTH_SAMPLER: (u32, u32) = (0, 4);
 
+/// The name of the override constant in `gerstner.wgsl` that fixes how many waves are summed.
+const WAVE_COUNT_OVERRIDE: &str = "WAVE_COUNT";
+
 /// Draws the water mesh into the position and normal targets and a depth target.
 pub struct WaterSurfacePass {
     depth: DepthReads,
@@ -31,7 +35,13 @@ pub struct WaterSurfacePass {
     water: wgpu::Buffer,
     mesh_uniform: wgpu::Buffer,
     layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::RenderPipeline,
+    pipeline_layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    /// One pipeline per live wave count (index), built when a count is first drawn: the
+    /// count is the shader's `WAVE_COUNT`, so that its loops unroll.
+    pipelines: Vec<Option<wgpu::RenderPipeline>>,
+    /// The live wave count of the last [`Self::prepare`].
+    wave_count: usize,
     indices: Option<MeshIndices>,
 }
 
@@ -69,36 +79,45 @@ impl WaterSurfacePass {
             label: Some("WaterSurfacePass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::water_surface_module(&caps).into()),
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("WaterSurfacePass::pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[opaque(POSITION_FORMAT), opaque(NORMAL_FORMAT)],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
         Self {
             depth,
             camera: uniform_buffer::<CameraUniform>(device, "WaterSurfacePass::camera"),
             water: uniform_buffer::<WaterUniform>(device, "WaterSurfacePass::water"),
             mesh_uniform: uniform_buffer::<MeshUniform>(device, "WaterSurfacePass::mesh"),
             layout,
-            pipeline,
+            pipeline_layout,
+            module,
+            pipelines: (0..=MAX_WAVES).map(|_| None).collect(),
+            wave_count: 0,
             indices: None,
         }
+    }
+
+    /// The pipeline summing `wave_count` waves.
+    fn pipeline(&self, device: &wgpu::Device, wave_count: usize) -> wgpu::RenderPipeline {
+        let constants = [(WAVE_COUNT_OVERRIDE, wave_count as f64)];
+        let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(&format!("WaterSurfacePass::pipeline_{wave_count}_waves")),
+            layout: Some(&self.pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &self.module,
+                entry_point: Some("vs_main"),
+                compilation_options: options.clone(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &self.module,
+                entry_point: Some("fs_main"),
+                compilation_options: options,
+                targets: &[opaque(POSITION_FORMAT), opaque(NORMAL_FORMAT)],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
     }
 
     /// The bind group over a clip depth (water behind it is not drawn).
@@ -118,8 +137,13 @@ impl WaterSurfacePass {
     }
 
     /// Uploads this frame's camera, waves and mesh for `view`, rebuilding the index buffer
-    /// when the largest grid of the view's kind and size changed.
+    /// when the largest grid of the view's kind and size changed, and building the pipeline
+    /// for the live wave count if it is the first frame with that count.
     pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, uniforms: (&CameraUniform, &WaterUniform), view: &MeshView) {
+        self.wave_count = (uniforms.1.wave_count as usize).min(MAX_WAVES);
+        if self.pipelines[self.wave_count].is_none() {
+            self.pipelines[self.wave_count] = Some(self.pipeline(device, self.wave_count));
+        }
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(uniforms.0));
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(uniforms.1));
         queue.write_buffer(&self.mesh_uniform, 0, bytemuck::bytes_of(&view.uniform()));
@@ -155,7 +179,8 @@ impl WaterSurfacePass {
             multiview_mask: None,
         });
         let Some(indices) = self.indices.as_ref().filter(|m| m.count > 0) else { return };
-        pass.set_pipeline(&self.pipeline);
+        let Some(pipeline) = &self.pipelines[self.wave_count] else { return };
+        pass.set_pipeline(pipeline);
         pass.set_bind_group(0, group, &[]);
         pass.set_index_buffer(indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..indices.count, 0, 0..1);
