@@ -18,8 +18,8 @@
 // Where the samples that count do not agree (some hit and some miss, at the reflection's
 // outline; or they hit different surfaces, where the hit distance jumps), or where none counts
 // (a depth edge), no blend of them is right: the pixel is marked in the "retrace wanted"
-// target, and the retrace pass marks its mask from that one texel and traces just those
-// pixels again at full resolution with the trace pass's own code. They are a few percent of
+// target, and the retrace pass narrows the upsample's mask to them from that one texel and
+// traces just those pixels again at full resolution with the trace pass's own code. They are a few percent of
 // the pixels. A separate, depth-tested pass rather than a branch: llvmpipe runs a branch's
 // code for every pixel of a block, and rejects a block by depth before shading it.
 //
@@ -203,11 +203,12 @@ fn exact_upsampled(texel: vec2<i32>, world: vec3<f32>, blend: vec4<f32>) -> Trac
     return Traced(vec4<f32>(exact_hit_uv(ray, e), blend.z, e.distance), f32(e.fetches));
 }
 
-// The retrace pass's classification: marks its mask (the pipeline writes the near plane where
-// it does not discard) where the upsample wanted a retrace.
+// The retrace pass's classification, over the mask the upsample ran on: it unmarks (its
+// pipeline writes the far plane where it does not discard) the pixels the upsample blended,
+// so the retrace runs on the rest, and only the upsample's pixels pay for the test.
 @fragment
 fn fs_retrace_classify(@builtin(position) position: vec4<f32>) {
-    if textureLoad(retrace_wanted, vec2<i32>(position.xy), 0).x < 0.5 {
+    if textureLoad(retrace_wanted, vec2<i32>(position.xy), 0).x >= 0.5 {
         discard;
     }
 }

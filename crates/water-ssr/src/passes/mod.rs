@@ -95,6 +95,12 @@ pub(crate) enum Coverage {
     /// unmarked (still the far plane): the triangle lies on the far plane and passes a
     /// "less or equal" test there.
     Unmarked,
+    /// Narrows a mask marked earlier: runs only where it is marked, as [`Coverage::Depth`],
+    /// and unmarks it (writes the far plane) wherever the fragment shader does not discard,
+    /// so that a later [`Coverage::Depth`] pass runs only on the pixels it discarded. llvmpipe
+    /// still rejects the unmarked blocks before shading, discard and depth write
+    /// notwithstanding.
+    Unmarks,
 }
 
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
@@ -119,6 +125,7 @@ pub(crate) fn fullscreen_pipeline(
         depth_stencil: Some(match coverage {
             Coverage::Depth => depth_state(wgpu::CompareFunction::Greater, false),
             Coverage::Unmarked => depth_state(wgpu::CompareFunction::LessEqual, false),
+            Coverage::Unmarks => depth_state(wgpu::CompareFunction::Greater, true),
             Coverage::Marks => depth_state(wgpu::CompareFunction::Always, true),
         }),
 

@@ -110,12 +110,8 @@ pub struct SsrTargets {
     pub trace_mask: Target,
     /// [`RETRACE_WANTED_FORMAT`]: 1 where the upsample found no blend of the
     /// half-resolution samples right, written by the upsample and read by the retrace's
-    /// classification.
+    /// classification, which narrows [`SsrTargets::trace_mask`] to those pixels.
     pub retrace_wanted: Target,
-    /// Depth 0 where the retrace's classification found [`SsrTargets::retrace_wanted`] set, 1
-    /// (the far plane) elsewhere: the retrace's depth test passes only there, so on a
-    /// rasteriser that tests depth before shading, only those pixels pay for a trace.
-    pub retrace_mask: Target,
     uniform_group: wgpu::BindGroup,
     /// What the trace reads, at either resolution.
     input_group: wgpu::BindGroup,
@@ -156,7 +152,7 @@ pub struct SsrTimestamps<'a> {
 /// classification that marks where it runs, or into [`HalfTargets`]; the upsample from
 /// those, after the same classification, which marks the pixels it cannot blend in
 /// [`SsrTargets::retrace_wanted`]; and the full-resolution retrace of those pixels, after a
-/// classification that marks them in [`SsrTargets::retrace_mask`].
+/// classification that narrows the upsample's mask to them.
 struct MethodPipelines {
     /// Writes [`SsrTargets::trace_mask`] (and no colour): the pixels whose ray may hit.
     classify: wgpu::RenderPipeline,
@@ -169,7 +165,7 @@ struct MethodPipelines {
     /// [`MethodPipelines::classify`] in the upsample's pass.
     upsample_classify: wgpu::RenderPipeline,
     upsample: wgpu::RenderPipeline,
-    /// Writes [`SsrTargets::retrace_mask`] where [`SsrTargets::retrace_wanted`] is set.
+    /// Unmarks [`SsrTargets::trace_mask`] where [`SsrTargets::retrace_wanted`] is not set.
     retrace_classify: wgpu::RenderPipeline,
     retrace: wgpu::RenderPipeline,
 }
@@ -264,7 +260,7 @@ impl TracePipelines {
                     &upsample,
                     "fs_retrace_classify",
                     &classify_targets,
-                    Coverage::Marks,
+                    Coverage::Unmarks,
                 ),
                 retrace: fullscreen_pipeline(
                     device,
@@ -407,7 +403,6 @@ impl SsrPass {
             mask: Target::with_usage(device, "HalfTargets::mask", half_size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT),
         };
         let mask = |label| Target::with_usage(device, label, size, DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let retrace_mask = mask("SsrTargets::retrace_mask");
         let wanted_usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
         let retrace_wanted = Target::with_usage(device, "SsrTargets::retrace_wanted", size, RETRACE_WANTED_FORMAT, wanted_usage);
         let trace_mask = mask("SsrTargets::trace_mask");
@@ -488,7 +483,6 @@ impl SsrPass {
             half,
             trace_mask,
             retrace_wanted,
-            retrace_mask,
             uniform_group,
             input_group,
             upsample_group,
@@ -540,7 +534,7 @@ impl SsrPass {
                         encoder,
                         "SsrPass::no_pyramid",
                         &[],
-                        Some(Depth::Test(&targets.retrace_mask.view)),
+                        Some(Depth::Test(&targets.trace_mask.view)),
                         None,
                         Some(timestamps),
                     );
@@ -572,7 +566,7 @@ impl SsrPass {
             let upsample = Some((&[&pipelines.upsample_classify, &pipelines.upsample][..], &groups[..3]));
             fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, upsample, timestamps.upsample);
             let attachments = [color_attachment(&targets.hit.view, None), color_attachment(&targets.fetches.view, None)];
-            let mask = Some(Depth::Clear(&targets.retrace_mask.view));
+            let mask = Some(Depth::Narrow(&targets.trace_mask.view));
             let retrace = Some((&[&pipelines.retrace_classify, &pipelines.retrace][..], &groups[..]));
             fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, retrace, timestamps.retrace);
             return;
@@ -617,6 +611,9 @@ enum Depth<'a> {
     /// Cleared to the far plane and written, for a [`Coverage::Marks`] pipeline followed by
     /// [`Coverage::Depth`] ones in the same pass.
     Clear(&'a wgpu::TextureView),
+    /// Loaded and written, for a [`Coverage::Unmarks`] pipeline followed by
+    /// [`Coverage::Depth`] ones in the same pass.
+    Narrow(&'a wgpu::TextureView),
 }
 
 /// A render pass over `attachments` and `depth` that draws the full-screen triangle with each
@@ -635,6 +632,7 @@ fn fullscreen_pass(
         depth_stencil_attachment: depth.and_then(|d| match d {
             Depth::Test(view) => read_only_depth_attachment(view),
             Depth::Clear(view) => depth_attachment(view, true),
+            Depth::Narrow(view) => depth_attachment(view, false),
         }),
         timestamp_writes: timestamps,
         occlusion_query_set: None,
