@@ -38,6 +38,27 @@ impl Camera {
         glam::camera::rh::proj::directx::perspective(self.fov_y_deg.to_radians(), aspect, self.near, self.far)
     }
 
+    /// The first pixel row, from the top, of an image of `size` that can show a point no higher
+    /// than `height`: above the horizon's row nothing lower than the eye is seen. 0 (every row)
+    /// when the eye is not above `height` or the camera looks straight down or up; the image's
+    /// height when no row can. One row of slack for the rasteriser's rounding.
+    pub fn first_row_below(&self, height: f32, size: (u32, u32)) -> u32 {
+        let rows = size.1;
+        let inv_view = self.view().inverse();
+        let up = inv_view.transform_vector3(Vec3::Y);
+        let forward = (self.target - self.eye).normalize_or_zero();
+        if self.eye.y <= height || up.y <= 1e-6 {
+            return 0;
+        }
+        // The eye ray through NDC y, at unit view depth, falls where forward.y + up.y * y *
+        // tan < 0 (the look-at camera's right axis is horizontal): below the horizon's NDC y.
+        let tan_y = (self.fov_y_deg.to_radians() * 0.5).tan();
+        let horizon = -forward.y / (up.y * tan_y);
+        // Row r's centre lies at NDC 1 - (2r + 1) / rows; the first centre below the horizon.
+        let first = (((1.0 - horizon) * rows as f32 - 1.0) * 0.5).floor();
+        (first.max(0.0) as u32).min(rows)
+    }
+
     /// The same camera with eye and target reflected about the plane y = `height`.
     pub fn mirrored(&self, height: f32) -> Self {
         let m = |p: Vec3| Vec3::new(p.x, 2.0 * height - p.y, p.z);

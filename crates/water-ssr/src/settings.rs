@@ -551,6 +551,11 @@ impl WaterSettings {
         -self.waves.iter().map(|w| w.amplitude).sum::<f32>()
     }
 
+    /// The highest height the surface can reach, in metres: the sum of the waves' amplitudes.
+    pub fn highest_level(&self) -> f32 {
+        self.waves.iter().map(|w| w.amplitude).sum()
+    }
+
     /// The same water with every wave amplitude set to zero: a flat mirror at y = 0.
     pub fn flat(mut self) -> Self {
         for w in &mut self.waves {

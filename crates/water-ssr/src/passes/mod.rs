@@ -78,6 +78,34 @@ pub(crate) fn compute_pipeline(
     })
 }
 
+/// The rows of the output from `first` down, the only ones that can show water
+/// ([`crate::Camera::first_row_below`] at the waves' highest level): the water's full-screen
+/// passes are scissored to them, so that the sky above the horizon costs them nothing, even
+/// the classifications that no depth test can reject there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct WaterRows {
+    /// The first row, from the top, that can show water.
+    pub first: u32,
+}
+
+impl WaterRows {
+    /// Scissors `pass`, over targets of `size`, to these rows (at least the last one).
+    pub(crate) fn scissor(self, pass: &mut wgpu::RenderPass<'_>, size: (u32, u32)) {
+        let first = self.first.min(size.1.saturating_sub(1));
+        pass.set_scissor_rect(0, first, size.0, size.1 - first);
+    }
+
+    /// The same rows at half resolution, where texel row k covers rows 2k and 2k + 1.
+    pub(crate) fn halved(self) -> Self {
+        Self { first: self.first / 2 }
+    }
+}
+
+/// The width and height of `texture`.
+pub(crate) fn size_of(texture: &wgpu::Texture) -> (u32, u32) {
+    (texture.width(), texture.height())
+}
+
 /// Which pixels a full-screen pass shades, and its depth attachment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Coverage {

@@ -10,8 +10,8 @@ use wgpu::util::DeviceExt;
 
 use crate::context::Capabilities;
 use crate::passes::{
-    color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, texel_view, texture_entry_for,
-    uniform_buffer, uniform_entry, untouched, Coverage, DepthReads,
+    color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, size_of, texel_view, texture_entry_for,
+    uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
 };
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
 use crate::shaders::StorageArray;
@@ -307,6 +307,8 @@ pub struct SsrPass {
     method: TraceMethod,
     resolution: TraceResolution,
     enabled: bool,
+    /// The rows that can show water this frame ([`Self::prepare`]).
+    rows: WaterRows,
 }
 
 impl SsrPass {
@@ -386,6 +388,7 @@ impl SsrPass {
             method: TraceMethod::default(),
             resolution: TraceResolution::default(),
             enabled: true,
+            rows: WaterRows::default(),
         }
     }
 
@@ -491,13 +494,14 @@ impl SsrPass {
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
-    /// caller).
-    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &CameraUniform, targets: &SsrTargets, settings: &SsrSettings) {
+    /// caller); the passes are scissored to `rows`.
+    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &CameraUniform, targets: &SsrTargets, settings: &SsrSettings, rows: WaterRows) {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
         let uniform = SsrUniform { pyramid_levels: targets.pyramid.as_ref().map_or(0, DepthPyramid::levels), ..SsrUniform::from(settings) };
         queue.write_buffer(&self.settings, 0, bytemuck::bytes_of(&uniform));
         self.method = settings.method;
         self.resolution = settings.resolution;
+        self.rows = rows;
         self.enabled = settings.enabled;
     }
 
@@ -551,7 +555,8 @@ impl SsrPass {
         }
         let groups = [&targets.uniform_group, &targets.input_group];
         let trace = pipelines.map(|p| if half { vec![&p.half_classify, &p.half_guide, &p.half] } else { vec![&p.classify, &p.full] });
-        let draw = trace.as_deref().map(|t| (t, &groups[..]));
+        let (rows, traced) = if half { (self.rows.halved(), &targets.half.hit) } else { (self.rows, &targets.hit) };
+        let draw = trace.as_deref().map(|t| Draw { pipelines: t, groups: &groups, rows, size: size_of(&traced.texture) });
         let mask = if half { &targets.half.mask } else { &targets.trace_mask };
         let depth = Some(Depth::Clear(&mask.view));
         fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, draw, timestamps.trace);
@@ -563,11 +568,14 @@ impl SsrPass {
                 color_attachment(&targets.retrace_wanted.view, clear),
             ];
             let mask = Some(Depth::Clear(&targets.trace_mask.view));
-            let upsample = Some((&[&pipelines.upsample_classify, &pipelines.upsample][..], &groups[..3]));
+            let (rows, size) = (self.rows, size_of(&targets.hit.texture));
+            let upsample_pipelines = [&pipelines.upsample_classify, &pipelines.upsample];
+            let upsample = Some(Draw { pipelines: &upsample_pipelines, groups: &groups[..3], rows, size });
             fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, upsample, timestamps.upsample);
             let attachments = [color_attachment(&targets.hit.view, None), color_attachment(&targets.fetches.view, None)];
             let mask = Some(Depth::Narrow(&targets.trace_mask.view));
-            let retrace = Some((&[&pipelines.retrace_classify, &pipelines.retrace][..], &groups[..]));
+            let retrace_pipelines = [&pipelines.retrace_classify, &pipelines.retrace];
+            let retrace = Some(Draw { pipelines: &retrace_pipelines, groups: &groups, rows, size });
             fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, retrace, timestamps.retrace);
             return;
         }
@@ -616,14 +624,22 @@ enum Depth<'a> {
     Narrow(&'a wgpu::TextureView),
 }
 
-/// A render pass over `attachments` and `depth` that draws the full-screen triangle with each
-/// of `draw`'s pipelines in turn, over its bind groups (group 0 first), or draws nothing.
+/// What a full-screen pass draws: the triangle with each pipeline in turn, over the bind
+/// groups (group 0 first), on the rows that can show water of targets of `size`.
+struct Draw<'a> {
+    pipelines: &'a [&'a wgpu::RenderPipeline],
+    groups: &'a [&'a wgpu::BindGroup],
+    rows: WaterRows,
+    size: (u32, u32),
+}
+
+/// A render pass over `attachments` and `depth` that makes `draw`, or draws nothing.
 fn fullscreen_pass(
     encoder: &mut wgpu::CommandEncoder,
     label: &str,
     attachments: &[Option<wgpu::RenderPassColorAttachment<'_>>],
     depth: Option<Depth<'_>>,
-    draw: Option<(&[&wgpu::RenderPipeline], &[&wgpu::BindGroup])>,
+    draw: Option<Draw<'_>>,
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -638,11 +654,12 @@ fn fullscreen_pass(
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    if let Some((pipelines, groups)) = draw {
-        for (index, group) in groups.iter().enumerate() {
+    if let Some(draw) = draw {
+        draw.rows.scissor(&mut pass, draw.size);
+        for (index, group) in draw.groups.iter().enumerate() {
             pass.set_bind_group(index as u32, *group, &[]);
         }
-        for pipeline in pipelines {
+        for pipeline in draw.pipelines {
             pass.set_pipeline(pipeline);
             pass.draw(0..3, 0..1);
         }

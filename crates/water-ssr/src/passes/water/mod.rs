@@ -14,6 +14,7 @@ use surface::{SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
 use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+use crate::passes::WaterRows;
 use crate::scene::{BoatMaterial, MeshView};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
 use crate::targets::{Target, DEPTH_FORMAT, NORMAL_FORMAT, POSITION_FORMAT};
@@ -192,8 +193,9 @@ impl WaterPass {
         let shading = water.with_hits(frame.ssr, frame.scene_material.filter(|_| bindings.scene_normals));
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
         self.surface.prepare(device, queue, (&camera, &water), &mesh);
-        self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr);
-        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe);
+        let rows = WaterRows { first: frame.camera.first_row_below(frame.water.highest_level(), frame.size) };
+        self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr, rows);
+        self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe, rows);
     }
 
     /// Records the surface, the trace and the shading over `targets.color`.

@@ -2,8 +2,8 @@
 //! traced reflection and the sky (`docs/method.md`, "Shading").
 
 use crate::passes::{
-    color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
-    texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads,
+    color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry, size_of,
+    texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
 };
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
@@ -92,6 +92,8 @@ pub struct WaterShadePass {
     with_probe: ProbePipelines,
     /// Whether this frame's probe uniform turns the fallback on.
     probe_on: bool,
+    /// The rows that can show water this frame ([`Self::prepare`]).
+    rows: WaterRows,
 }
 
 /// One fragment entry's pipelines: into the output, and with the debug outputs.
@@ -235,6 +237,7 @@ impl WaterShadePass {
                 marked: pipelines("marked", &with_lookup, shading, colour, Coverage::Depth),
             },
             probe_on: false,
+            rows: WaterRows::default(),
             depth,
             camera,
             light,
@@ -285,8 +288,10 @@ impl WaterShadePass {
         light: &LightUniform,
         water: &WaterUniform,
         probe: &ProbeUniform,
+        rows: WaterRows,
     ) {
         self.probe_on = probe.box_min[3] > 0.5;
+        self.rows = rows;
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
         queue.write_buffer(&self.probe, 0, bytemuck::bytes_of(probe));
         queue.write_buffer(&self.light, 0, bytemuck::bytes_of(light));
@@ -366,6 +371,7 @@ impl WaterShadePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        self.rows.scissor(&mut pass, size_of(colors.color.texture()));
         pass.set_bind_group(0, &self.uniform_group, &[]);
         for (index, group) in groups.iter().enumerate() {
             pass.set_bind_group(index as u32 + 1, *group, &[]);
