@@ -125,7 +125,11 @@ fn debug_view(
     let bindings = pass.bind(&ctx.device, target.view(), renderer);
     let ssr = renderer.ssr().clone();
     let size = renderer.size();
-    pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &frame.camera, size, ssr: &ssr, pyramid_level });
+    pass.prepare(
+        &ctx.queue,
+        &bindings,
+        &DebugViewFrame { view, camera: &frame.camera, size, ssr: &ssr, pyramid_level, probe_region: renderer.probe_region() },
+    );
     let out = Offscreen::new(&ctx.device, size)?;
     let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render::debug_view") });
     pass.record(&mut encoder, &bindings, out.view());

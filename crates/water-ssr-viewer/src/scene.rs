@@ -173,7 +173,14 @@ impl SceneView {
             self.pass.prepare(
                 queue,
                 &side.bindings,
-                &DebugViewFrame { view, camera: &frame.camera, size: self.size, ssr: &ssr, pyramid_level },
+                &DebugViewFrame {
+                    view,
+                    camera: &frame.camera,
+                    size: self.size,
+                    ssr: &ssr,
+                    pyramid_level,
+                    probe_region: side.renderer.probe_region(),
+                },
             );
         }
     }

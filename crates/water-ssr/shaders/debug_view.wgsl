@@ -27,6 +27,8 @@ struct DebugParams {
     pyramid_level: u32,
     _pad0: f32,
     _pad1: f32,
+    // The probe's UV rectangle that holds this frame's image (min xy, max xy).
+    probe_region: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> params: DebugParams;
@@ -140,7 +142,9 @@ fn debug_color(uv: vec2<f32>) -> vec3<f32> {
         return pyramid_grey(uv);
     }
     if params.mode == VIEW_PROBE {
-        return textureSampleLevel(probe_color, color_sampler, uv, 0.0).rgb;
+        // Outside its region the probe holds older frames.
+        let fresh = all(uv >= params.probe_region.xy) && all(uv <= params.probe_region.zw);
+        return select(vec3<f32>(0.0), textureSampleLevel(probe_color, color_sampler, uv, 0.0).rgb, fresh);
     }
     let debug_texel = texel_of(uv, textureDimensions(aux));
     let a = textureLoad(aux, debug_texel, 0);

@@ -26,6 +26,9 @@ struct Probe {
     // x: PROBE_LOOKUP_*; y: thickness in metres; z, w: a, b of the projection, so that the
     // view distance of an NDC depth is b / (depth + a).
     params: vec4<f32>,
+    // The UV rectangle that holds this frame's image (min xy, max xy); outside it the probe
+    // holds older frames (planar_probe_clear.wgsl).
+    region: vec4<f32>,
 };
 
 // Bisection steps after the march: the crossing is then known to 1/64 of a step, a centimetre
@@ -73,10 +76,15 @@ fn probe_stored_depth(uv: vec2<f32>) -> f32 {
     return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
 }
 
+// Whether `uv` lies in the probe's region, the only texels this frame drew.
+fn probe_in_region(uv: vec2<f32>) -> bool {
+    return all(uv >= probe.region.xy) && all(uv <= probe.region.zw);
+}
+
 // How far a ray's sample, `s` = probe_project(its point), lies behind the probe's surface
-// there (negative: in front); a huge negative number off the probe.
+// there (negative: in front); a huge negative number off the probe's region.
 fn probe_gap(s: vec3<f32>) -> f32 {
-    if !inside_unit_square(s.xy) || s.z <= 0.0 {
+    if !probe_in_region(s.xy) || s.z <= 0.0 {
         return -1e30;
     }
     return s.z - probe_stored_depth(s.xy);
@@ -190,7 +198,7 @@ fn probe_offset(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
     var out = ProbeHit(vec4<f32>(0.0), 0.0);
     let s = probe_project(p);
     let uv = s.xy + n.xz * (0.001 + 1.0 / distance(p, eye)) * 3.7;
-    if !inside_unit_square(uv) {
+    if !probe_in_region(uv) {
         return out;
     }
     let depth = load_depth(probe_depth, probe_texel(uv));

@@ -218,6 +218,12 @@ impl Renderer {
         &self.targets
     }
 
+    /// The UV rectangle of the planar probe that the last frame drew (min u, min v, max u,
+    /// max v): outside it the probe holds older frames ([`crate::passes::planar::ProbeRegion`]).
+    pub fn probe_region(&self) -> [f32; 4] {
+        self.probe.region()
+    }
+
     /// The planar probe's targets of the last frame (cleared unless the fallback is planar).
     pub fn probe_targets(&self) -> &ProbeTargets {
         &self.probe_targets

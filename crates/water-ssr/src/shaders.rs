@@ -27,6 +27,8 @@ pub const WATER_MESH: &str = include_str!("../shaders/water_mesh.wgsl");
 pub const WATER_SURFACE: &str = include_str!("../shaders/water_surface.wgsl");
 /// The planar probe's pass (after the boat's shading).
 pub const PLANAR_PROBE: &str = include_str!("../shaders/planar_probe.wgsl");
+/// The planar probe's clear of its region.
+pub const PLANAR_PROBE_CLEAR: &str = include_str!("../shaders/planar_probe_clear.wgsl");
 /// Reading the planar probe along a reflected ray (the water shading's fallback).
 pub const PLANAR: &str = include_str!("../shaders/planar.wgsl");
 /// The water shading pass.
@@ -128,6 +130,11 @@ pub fn boat_module(triangle_ids: bool) -> String {
 /// entry point.
 pub fn planar_probe_module() -> String {
     module(&[COMMON, BOAT, PLANAR_PROBE])
+}
+
+/// Complete module source of the planar probe's clear.
+pub fn planar_probe_clear_module() -> String {
+    module(&[FULLSCREEN, PLANAR_PROBE_CLEAR])
 }
 
 /// Complete module source of the sky pass.
@@ -238,6 +245,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("boat".to_owned(), boat_module(false)),
         ("boat_triangle_ids".to_owned(), boat_module(true)),
         ("planar_probe".to_owned(), planar_probe_module()),
+        ("planar_probe_clear".to_owned(), planar_probe_clear_module()),
         ("sky".to_owned(), sky_module()),
     ];
     for (suffix, caps) in [("", &full), ("_float_depth", &gl)] {
@@ -263,6 +271,7 @@ pub fn no_compute_modules() -> Vec<(String, String)> {
     let mut all = vec![
         ("boat".to_owned(), boat_module(false)),
         ("planar_probe".to_owned(), planar_probe_module()),
+        ("planar_probe_clear".to_owned(), planar_probe_clear_module()),
         ("sky".to_owned(), sky_module()),
         ("water_surface".to_owned(), water_surface_module(&caps)),
         ("water_shade".to_owned(), water_shade_module(false, &caps)),

@@ -305,6 +305,9 @@ pub struct ProbeUniform {
     /// x: lookup code; y: thickness, metres; z, w: the projection's `a`, `b` (the view
     /// distance of NDC depth `z` is `b / (z + a)`).
     pub params: [f32; 4],
+    /// The probe's UV rectangle that holds this frame's image (min u, min v, max u, max v):
+    /// the mirrored boat's box and a texel round it. Outside it the probe is not cleared.
+    pub region: [f32; 4],
 }
 
 impl ProbeUniform {
@@ -325,7 +328,7 @@ mod tests {
         assert_eq!(std::mem::size_of::<WaterUniform>(), MAX_WAVES * 32 + 80);
         assert_eq!(std::mem::size_of::<SsrUniform>(), 64);
         assert_eq!(std::mem::size_of::<BoatUniform>(), 3 * 64 + 32);
-        assert_eq!(std::mem::size_of::<ProbeUniform>(), 2 * 64 + 48);
+        assert_eq!(std::mem::size_of::<ProbeUniform>(), 2 * 64 + 64);
     }
 
     #[test]

@@ -39,7 +39,18 @@ fn render_views(ctx: &GpuContext, scene: Scene, ssr: SsrSettings) -> Views {
             .iter()
             .map(|&view| {
                 let target = Target::new(&ctx.device, "DebugViewTest::view", SIZE, format);
-                pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &camera, size: SIZE, ssr: &ssr, pyramid_level: 2 });
+                pass.prepare(
+                    &ctx.queue,
+                    &bindings,
+                    &DebugViewFrame {
+                        view,
+                        camera: &camera,
+                        size: SIZE,
+                        ssr: &ssr,
+                        pyramid_level: 2,
+                        probe_region: renderer.probe_region(),
+                    },
+                );
                 let mut encoder = ctx.device.create_command_encoder(&Default::default());
                 pass.record(&mut encoder, &bindings, &target.view);
                 ctx.queue.submit([encoder.finish()]);
@@ -72,7 +83,7 @@ fn names_round_trip_and_uniform_matches_wgsl() {
         assert!(!v.description().is_empty());
     }
     assert_eq!(DebugView::from_name("nope"), None);
-    assert_eq!(std::mem::size_of::<DebugViewUniform>(), 64 + 32);
+    assert_eq!(std::mem::size_of::<DebugViewUniform>(), 64 + 48);
     let ssr = SsrSettings { max_steps: 50, step_size: 0.2, refine_steps: 6, ..Default::default() };
     let u = DebugViewUniform::new(&DebugViewFrame {
         view: DebugView::FetchHeat,
@@ -80,6 +91,7 @@ fn names_round_trip_and_uniform_matches_wgsl() {
         size: SIZE,
         ssr: &ssr,
         pyramid_level: 0,
+        probe_region: [0.0, 0.0, 1.0, 1.0],
     });
     assert_eq!((u.mode, u.max_fetches, u.max_distance), (4, 56.0, 10.0));
     let no_refine = SsrSettings { refine: false, ..ssr };
@@ -89,6 +101,7 @@ fn names_round_trip_and_uniform_matches_wgsl() {
         size: SIZE,
         ssr: &no_refine,
         pyramid_level: 0,
+        probe_region: [0.0, 0.0, 1.0, 1.0],
     });
     assert_eq!((u.mode as usize, u.max_fetches), (view_index(DebugView::Final), 50.0));
     let constants = DebugView::wgsl_constants();

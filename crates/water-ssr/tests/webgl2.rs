@@ -121,7 +121,11 @@ fn debug_views(ctx: &GpuContext, ssr: &SsrSettings) -> Vec<Vec<u8>> {
     views
         .map(|view| {
             let target = Target::new(&ctx.device, "WebGl2Test::view", SIZE, format);
-            pass.prepare(&ctx.queue, &bindings, &DebugViewFrame { view, camera: &camera, size: SIZE, ssr, pyramid_level: 0 });
+            pass.prepare(
+                &ctx.queue,
+                &bindings,
+                &DebugViewFrame { view, camera: &camera, size: SIZE, ssr, pyramid_level: 0, probe_region: renderer.probe_region() },
+            );
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
             pass.record(&mut encoder, &bindings, &target.view);
             ctx.queue.submit([encoder.finish()]);

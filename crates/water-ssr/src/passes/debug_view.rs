@@ -132,6 +132,8 @@ pub struct DebugViewUniform {
     pub pyramid_level: u32,
     /// Padding to 16 bytes.
     pub _pad: [f32; 2],
+    /// The probe's UV rectangle that holds the frame's image ([`DebugViewFrame::probe_region`]).
+    pub probe_region: [f32; 4],
 }
 
 impl DebugViewUniform {
@@ -149,6 +151,7 @@ impl DebugViewUniform {
             far: frame.camera.far,
             pyramid_level: frame.pyramid_level,
             _pad: [0.0; 2],
+            probe_region: frame.probe_region,
         }
     }
 }
@@ -168,6 +171,9 @@ pub struct DebugViewFrame<'a> {
     pub ssr: &'a SsrSettings,
     /// Level shown by [`DebugView::Pyramid`] (0 = full size).
     pub pyramid_level: u32,
+    /// [`crate::Renderer::probe_region`]: [`DebugView::Probe`] shows black outside it, where
+    /// the probe holds older frames.
+    pub probe_region: [f32; 4],
 }
 
 /// One renderer's inputs and parameters; make it again when the renderer's targets change.

@@ -4,7 +4,7 @@
 //! The boat's own pipeline layout, mesh and textures are reused; only the uniforms (the
 //! probe's camera, the mirror) and the target differ.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::{color_attachment, depth_attachment, depth_state, opaque, uniform_buffer, BoatPass};
 use crate::camera::Camera;
@@ -93,6 +93,59 @@ pub struct PlanarProbePass {
     boat: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     pipeline: wgpu::RenderPipeline,
+    /// Clears [`Self::region`] (`planar_probe_clear.wgsl`).
+    clear_pipeline: wgpu::RenderPipeline,
+    /// The texels this frame draws ([`Self::prepare`]).
+    region: ProbeRegion,
+}
+
+/// The probe's texels that a frame draws: the image of the mirrored boat's box with a texel
+/// round it, which the lookup reads ([`ProbeUniform::region`]), and one more that the clear
+/// covers, so that the lookup's filtering reads cleared texels at the region's edge. The whole
+/// probe where the box reaches behind the eye. Clearing only these is the probe pass's saving
+/// (`planar_probe_clear.wgsl`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbeRegion {
+    /// The cleared texels: x, y, width, height.
+    pub clear: [u32; 4],
+    /// The UV rectangle the lookup reads: min u, min v, max u, max v.
+    pub uv: [f32; 4],
+}
+
+impl ProbeRegion {
+    /// Every texel of a probe of `size`.
+    pub fn whole(size: (u32, u32)) -> Self {
+        Self { clear: [0, 0, size.0.max(1), size.1.max(1)], uv: [0.0, 0.0, 1.0, 1.0] }
+    }
+
+    /// The region of the world box `bounds` seen through `view_proj` on a probe of `size`
+    /// texels.
+    pub fn of_box(view_proj: Mat4, bounds: (Vec3, Vec3), size: (u32, u32)) -> Self {
+        let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for i in 0..8 {
+            let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
+            let (a, b) = bounds;
+            let clip = view_proj * Vec4::new(pick(1, a.x, b.x), pick(2, a.y, b.y), pick(4, a.z, b.z), 1.0);
+            // A corner at or behind the eye: the box's image is unbounded.
+            if clip.w <= 1e-4 {
+                return Self::whole(size);
+            }
+            let texel = Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w) * Vec2::new(w, h);
+            lo = lo.min(texel);
+            hi = hi.max(texel);
+        }
+        let grow =
+            |by: f32| (((lo - by).floor()).max(Vec2::ZERO).min(Vec2::new(w, h)), ((hi + by).ceil()).max(Vec2::ZERO).min(Vec2::new(w, h)));
+        let (read_lo, read_hi) = grow(1.0);
+        let (clear_lo, clear_hi) = grow(2.0);
+        let extent = (clear_hi - clear_lo).max(Vec2::ONE);
+        let clear_lo = clear_lo.min(Vec2::new(w, h) - 1.0);
+        Self {
+            clear: [clear_lo.x as u32, clear_lo.y as u32, extent.x as u32, extent.y as u32],
+            uv: [read_lo.x / w, read_lo.y / h, read_hi.x / w, read_hi.y / h],
+        }
+    }
 }
 
 impl PlanarProbePass {
@@ -136,13 +189,49 @@ impl PlanarProbePass {
             multiview_mask: None,
             cache: None,
         });
-        Self { camera, light, boat: boat_uniform, bind_group, pipeline }
+        let clear_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("PlanarProbePass::clear_shader"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::planar_probe_clear_module().into()),
+        });
+        let clear_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("PlanarProbePass::clear_layout"),
+            bind_group_layouts: &[],
+            immediate_size: 0,
+        });
+        let clear_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("PlanarProbePass::clear_pipeline"),
+            layout: Some(&clear_layout),
+            vertex: wgpu::VertexState {
+                module: &clear_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            // The triangle lies on the far plane: written there, it clears the depth.
+            depth_stencil: Some(depth_state(wgpu::CompareFunction::Always, true)),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &clear_module,
+                entry_point: Some("fs_clear"),
+                compilation_options: Default::default(),
+                targets: &[opaque(SCENE_COLOR_FORMAT)],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { camera, light, boat: boat_uniform, bind_group, pipeline, clear_pipeline, region: ProbeRegion::whole((1, 1)) }
+    }
+
+    /// The UV rectangle of the probe that the last [`Self::prepare`] drew ([`ProbeRegion::uv`]).
+    pub fn region(&self) -> [f32; 4] {
+        self.region.uv
     }
 
     /// Uploads this frame's probe camera, light and mirrored boat; returns how the water
     /// shading reads the probe (zeroed, the probe off, with [`Fallback::None`] or when no
     /// part of the boat is above the plane).
-    pub fn prepare(&self, queue: &wgpu::Queue, frame: &ProbeFrame<'_>) -> ProbeUniform {
+    pub fn prepare(&mut self, queue: &wgpu::Queue, frame: &ProbeFrame<'_>) -> ProbeUniform {
         let (w, h) = frame.size;
         let aspect = w.max(1) as f32 / h.max(1) as f32;
         let grid = ProbeGrid::new(frame.size, &frame.ssr.planar);
@@ -162,10 +251,12 @@ impl PlanarProbePass {
         let boat = BoatUniform::new(frame.model, frame.camera, frame.material, Some(PROBE_PLANE)).cut_below(floor);
         queue.write_buffer(&self.boat, 0, bytemuck::bytes_of(&boat));
         let on = frame.ssr.fallback == Fallback::Planar;
+        self.region = ProbeRegion::whole(grid.size);
         let Some(bounds) = frame.bounds.and_then(|b| mirrored_box(frame.model, b, floor)).filter(|_| on) else {
             return bytemuck::Zeroable::zeroed();
         };
         let view_proj = proj * frame.camera.view();
+        self.region = ProbeRegion::of_box(view_proj, bounds, grid.size);
         // glam's right-handed [0, 1] perspective: clip.z = a' z + b', clip.w = -z, so the view
         // distance of NDC depth d is b' / (d + a') with a' = proj.z_axis.z, b' = proj.w_axis.z
         // (both negative).
@@ -176,11 +267,13 @@ impl PlanarProbePass {
             box_min: bounds.0.extend(1.0).to_array(),
             box_max: bounds.1.extend(frame.ssr.planar.steps as f32).to_array(),
             params: [frame.ssr.planar.lookup.code() as f32, frame.ssr.thickness, a, b],
+            region: self.region.uv,
         }
     }
 
-    /// Clears `targets` and, when `on`, draws the mirrored boat into them. Recorded every
-    /// frame so that the pass is timed even when off (then it only clears).
+    /// Clears `targets` and, when `on`, draws the mirrored boat into them: then only the
+    /// region of the last [`Self::prepare`] is cleared (by a scissored draw) and drawn.
+    /// Recorded every frame so that the pass is timed even when off (then it only clears).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -189,15 +282,20 @@ impl PlanarProbePass {
         on: bool,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let clear = (!on).then_some(wgpu::Color::TRANSPARENT);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("PlanarProbePass::pass"),
-            color_attachments: &[color_attachment(&targets.color.view, Some(wgpu::Color::TRANSPARENT))],
-            depth_stencil_attachment: depth_attachment(&targets.depth.view, true),
+            color_attachments: &[color_attachment(&targets.color.view, clear)],
+            depth_stencil_attachment: depth_attachment(&targets.depth.view, !on),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
         });
         if on {
+            let [x, y, width, height] = self.region.clear;
+            pass.set_scissor_rect(x, y, width, height);
+            pass.set_pipeline(&self.clear_pipeline);
+            pass.draw(0..3, 0..1);
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             boat.draw_textured(&mut pass);
@@ -249,6 +347,34 @@ mod tests {
         // A floor above the plane is the plane.
         assert_eq!(mirrored_box(model, (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 3.0, 2.0)), 0.5).unwrap().1.y, 0.0);
         assert!(mirrored_box(Mat4::from_translation(Vec3::new(0.0, -5.0, 0.0)), (Vec3::ZERO, Vec3::ONE), -0.25).is_none());
+    }
+
+    #[test]
+    fn the_region_holds_the_box_image_and_is_whole_when_the_box_reaches_behind_the_eye() {
+        let camera = Camera::default();
+        let size = (400, 225);
+        let view_proj = probe_projection(&camera, 16.0 / 9.0, (0.8, 0.8)) * camera.view();
+        let bounds = (Vec3::new(-3.0, -4.3, -1.2), Vec3::new(3.0, 0.1, 1.2));
+        let region = ProbeRegion::of_box(view_proj, bounds, size);
+        let [x, y, w, h] = region.clear;
+        assert!(x + w <= size.0 && y + h <= size.1 && w < size.0 && h < size.1, "{region:?}");
+        for i in 0..8 {
+            let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
+            let (a, b) = bounds;
+            let clip = view_proj * Vec4::new(pick(1, a.x, b.x), pick(2, a.y, b.y), pick(4, a.z, b.z), 1.0);
+            let uv = Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
+            // The lookup's region holds the corner's image, and the cleared texels a texel
+            // more round it.
+            let [u0, v0, u1, v1] = region.uv;
+            assert!(uv.x >= u0 && uv.y >= v0 && uv.x <= u1 && uv.y <= v1, "corner {i} at {uv} outside {region:?}");
+            let texel = uv * Vec2::new(size.0 as f32, size.1 as f32);
+            // A texel in from each edge of the cleared texels, unless that edge is the probe's.
+            let within =
+                |t: f32, lo: u32, n: u32, all: u32| (lo == 0 || t >= lo as f32 + 1.0) && (lo + n == all || t <= (lo + n) as f32 - 1.0);
+            assert!(within(texel.x, x, w, size.0) && within(texel.y, y, h, size.1), "corner {i} at texel {texel}: {region:?}");
+        }
+        let behind = (camera.eye - Vec3::splat(1.0), camera.eye + Vec3::splat(1.0));
+        assert_eq!(ProbeRegion::of_box(view_proj, behind, size), ProbeRegion::whole(size));
     }
 
     #[test]
