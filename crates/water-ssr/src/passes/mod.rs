@@ -129,6 +129,9 @@ pub(crate) enum Coverage {
     /// still rejects the unmarked blocks before shading, discard and depth write
     /// notwithstanding.
     Unmarks,
+    /// Every pixel the scissor rectangle leaves, writing the far plane: a clear of part of a
+    /// target.
+    Clears,
 }
 
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
@@ -154,6 +157,7 @@ pub(crate) fn fullscreen_pipeline(
             Coverage::Depth => depth_state(wgpu::CompareFunction::Greater, false),
             Coverage::Unmarked => depth_state(wgpu::CompareFunction::LessEqual, false),
             Coverage::Unmarks => depth_state(wgpu::CompareFunction::Greater, true),
+            Coverage::Clears => depth_state(wgpu::CompareFunction::Always, true),
             Coverage::Marks => depth_state(wgpu::CompareFunction::Always, true),
         }),
 

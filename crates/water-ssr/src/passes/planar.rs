@@ -6,7 +6,7 @@
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use super::{color_attachment, depth_attachment, depth_state, opaque, uniform_buffer, BoatPass};
+use super::{color_attachment, depth_attachment, depth_state, fullscreen_pipeline, opaque, uniform_buffer, BoatPass, Coverage};
 use crate::camera::Camera;
 use crate::settings::{Fallback, PlanarSettings, ProbeLookup, SsrSettings};
 use crate::targets::{Target, DEPTH_FORMAT, SCENE_COLOR_FORMAT};
@@ -198,28 +198,15 @@ impl PlanarProbePass {
             bind_group_layouts: &[],
             immediate_size: 0,
         });
-        let clear_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("PlanarProbePass::clear_pipeline"),
-            layout: Some(&clear_layout),
-            vertex: wgpu::VertexState {
-                module: &clear_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            // The triangle lies on the far plane: written there, it clears the depth.
-            depth_stencil: Some(depth_state(wgpu::CompareFunction::Always, true)),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &clear_module,
-                entry_point: Some("fs_clear"),
-                compilation_options: Default::default(),
-                targets: &[opaque(SCENE_COLOR_FORMAT)],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let clear_pipeline = fullscreen_pipeline(
+            device,
+            "PlanarProbePass::clear_pipeline",
+            &clear_layout,
+            &clear_module,
+            "fs_clear",
+            &[opaque(SCENE_COLOR_FORMAT)],
+            Coverage::Clears,
+        );
         Self { camera, light, boat: boat_uniform, bind_group, pipeline, clear_pipeline, region: ProbeRegion::whole((1, 1)) }
     }
 
