@@ -10,7 +10,8 @@
 // count (one pipeline per count, `passes/water/surface.rs`): with a constant trip count the
 // loops unroll and every wave is read at a constant index, which took the surface pass from
 // 54-59 to 39-43 ms at 1280x720 on llvmpipe (the default four waves). The default, MAX_WAVES,
-// is right for any count (the waves past the live ones are zero), only slower.
+// serves the modules that share the struct without calling these functions; it would also be
+// right for any count (the waves past the live ones are zero and add nothing), only slower.
 override WAVE_COUNT: u32 = MAX_WAVES;
 
 struct Wave {
@@ -41,7 +42,8 @@ struct Water {
 // The share of a wave of wave number k kept in the displacement of a mesh whose cells are
 // `cell` metres wide: waves shorter than two cells fade out (waves.rs, `fade`).
 fn wave_fade(k: f32, cell: f32) -> f32 {
-    let wavelength = 6.2831855 / k;
+    // The zero waves past the live ones (k = 0) fade to nothing rather than divide by zero.
+    let wavelength = 6.2831855 / max(k, 1e-6);
     let x = clamp((wavelength - 2.0 * cell) / (2.0 * cell + 1e-6), 0.0, 1.0);
     return x * x * (3.0 - 2.0 * x);
 }

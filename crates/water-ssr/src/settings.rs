@@ -70,7 +70,9 @@ pub enum TraceResolution {
     #[default]
     Full,
     /// One ray per 2x2 pixels, then a depth- and normal-aware upsample to full resolution.
-    /// Cost: about a quarter of the trace, plus the upsample (four texel reads per pixel).
+    /// Cost: about a quarter of the trace, plus the upsample (up to twelve texel reads per
+    /// pixel whose own ray may hit) and the retrace of the pixels no blend serves; on lavapipe
+    /// about what full resolution costs (`docs/performance.md`).
     Half,
 }
 

@@ -86,18 +86,24 @@ pub(crate) fn compute_pipeline(
 pub struct WaterRows {
     /// The first row, from the top, that can show water.
     pub first: u32,
+    /// The output's width and height in pixels, which the rows belong to.
+    pub size: (u32, u32),
 }
 
 impl WaterRows {
-    /// Scissors `pass`, over targets of `size`, to these rows (at least the last one).
+    /// Scissors `pass`, over targets of `size`, to these rows (at least the last one); not
+    /// at all before the first frame's rows are known (`size` zero).
     pub(crate) fn scissor(self, pass: &mut wgpu::RenderPass<'_>, size: (u32, u32)) {
-        let first = self.first.min(size.1.saturating_sub(1));
+        if size.0 == 0 || size.1 == 0 {
+            return;
+        }
+        let first = self.first.min(size.1 - 1);
         pass.set_scissor_rect(0, first, size.0, size.1 - first);
     }
 
     /// The same rows at half resolution, where texel row k covers rows 2k and 2k + 1.
     pub(crate) fn halved(self) -> Self {
-        Self { first: self.first / 2 }
+        Self { first: self.first / 2, size: (self.size.0.div_ceil(2), self.size.1.div_ceil(2)) }
     }
 }
 
@@ -269,7 +275,8 @@ pub(crate) fn depth_attachment(view: &wgpu::TextureView, clear: bool) -> Option<
     })
 }
 
-/// A depth target as a read-only attachment, for passes of [`Coverage::Depth`].
+/// A depth target as a read-only attachment, for passes of [`Coverage::Depth`] and
+/// [`Coverage::Unmarked`] only.
 pub(crate) fn read_only_depth_attachment(view: &wgpu::TextureView) -> Option<wgpu::RenderPassDepthStencilAttachment<'_>> {
     Some(wgpu::RenderPassDepthStencilAttachment { view, depth_ops: None, stencil_ops: None })
 }

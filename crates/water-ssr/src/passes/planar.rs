@@ -16,7 +16,8 @@ use crate::uniforms::{BoatUniform, CameraUniform, LightUniform, ProbeUniform};
 pub const PROBE_PLANE: f32 = 0.0;
 
 /// The probe's targets: premultiplied colour (alpha = coverage, cleared to transparent) and
-/// depth.
+/// depth. With the fallback on only the frame's [`ProbeRegion`] is cleared and drawn; the
+/// texels outside it hold older frames.
 pub struct ProbeTargets {
     /// Width and height in pixels.
     pub size: (u32, u32),
@@ -279,8 +280,10 @@ impl PlanarProbePass {
             multiview_mask: None,
         });
         if on {
+            // Clamped to the targets: the region was found for the size `prepare` was given.
             let [x, y, width, height] = self.region.clear;
-            pass.set_scissor_rect(x, y, width, height);
+            let (x, y) = (x.min(targets.size.0 - 1), y.min(targets.size.1 - 1));
+            pass.set_scissor_rect(x, y, width.min(targets.size.0 - x), height.min(targets.size.1 - y));
             pass.set_pipeline(&self.clear_pipeline);
             pass.draw(0..3, 0..1);
             pass.set_pipeline(&self.pipeline);

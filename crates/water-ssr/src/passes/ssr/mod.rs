@@ -93,7 +93,8 @@ pub struct SsrTargets {
     /// Per pixel: hit UV, confidence, hit distance ([`HIT_FORMAT`]).
     pub hit: Target,
     /// Per pixel: fetches made ([`FETCH_FORMAT`]); at half resolution, a quarter of the
-    /// fetches of the ray that served the pixel.
+    /// fetches of the ray that served the pixel (0 where the pixel's own ray cannot hit, which
+    /// the upsample skips) plus those of its retrace.
     pub fetches: Target,
     /// The scene depth's min pyramid; `None` on a device without compute (WebGL2), where
     /// Hi-Z, which alone reads it, is not offered.
@@ -102,11 +103,12 @@ pub struct SsrTargets {
     pub(crate) pyramid_layout: wgpu::Buffer,
     /// The half-resolution trace's outputs.
     pub half: HalfTargets,
-    /// Depth 0 where the full-resolution trace has a ray to follow (visible water whose ray
-    /// can meet something drawn, [`MethodPipelines::classify`]), 1 elsewhere: the trace is
-    /// depth-tested against it in the same pass, so that on a rasteriser that tests depth
-    /// before shading (llvmpipe) the other pixels never run its code (`docs/method.md`,
-    /// "The trace pass").
+    /// Depth 0 where a full-resolution pixel has a ray to follow (visible water whose ray
+    /// can meet something drawn, [`MethodPipelines::classify`]), 1 elsewhere: the trace (or,
+    /// at half resolution, the upsample) is depth-tested against it in the same pass, so that
+    /// on a rasteriser that tests depth before shading (llvmpipe) the other pixels never run
+    /// its code (`docs/method.md`, "The trace pass"); at half resolution the retrace then
+    /// narrows it to the pixels it traces again.
     pub trace_mask: Target,
     /// [`RETRACE_WANTED_FORMAT`]: 1 where the upsample found no blend of the
     /// half-resolution samples right, written by the upsample and read by the retrace's

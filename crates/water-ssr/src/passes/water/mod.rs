@@ -193,7 +193,7 @@ impl WaterPass {
         let shading = water.with_hits(frame.ssr, frame.scene_material.filter(|_| bindings.scene_normals));
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
         self.surface.prepare(device, queue, (&camera, &water), &mesh);
-        let rows = WaterRows { first: frame.camera.first_row_below(frame.water.highest_level(), frame.size) };
+        let rows = WaterRows { first: frame.camera.first_row_below(frame.water.highest_level(), frame.size), size: frame.size };
         self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr, rows);
         self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe, rows);
     }

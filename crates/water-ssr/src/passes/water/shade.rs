@@ -2,7 +2,7 @@
 //! traced reflection and the sky (`docs/method.md`, "Shading").
 
 use crate::passes::{
-    color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry, size_of,
+    color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
     texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
 };
 use crate::targets::DEBUG_FORMAT;
@@ -371,7 +371,8 @@ impl WaterShadePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        self.rows.scissor(&mut pass, size_of(colors.color.texture()));
+        // The frame's size, not the texture's: the output may be a view of part of one.
+        self.rows.scissor(&mut pass, self.rows.size);
         pass.set_bind_group(0, &self.uniform_group, &[]);
         for (index, group) in groups.iter().enumerate() {
             pass.set_bind_group(index as u32 + 1, *group, &[]);
