@@ -108,3 +108,14 @@ fn is_usage(e: &anyhow::Error) -> bool {
             )
     })
 }
+
+#[cfg(test)]
+mod tests {
+    /// clap's own consistency checks (unique names and flags, valid defaults), which a debug
+    /// build runs on every parse and a release build never.
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        use clap::CommandFactory;
+        super::Cli::command().debug_assert();
+    }
+}
