@@ -19,8 +19,8 @@
 // outline; or they hit different surfaces, where the hit distance jumps), or where none counts
 // (a depth edge), no blend of them is right: the pixel is marked in the "retrace wanted"
 // target, and the retrace pass narrows the upsample's mask to them from that one texel and
-// traces just those pixels again at full resolution with the trace pass's own code. They are a few percent of
-// the pixels. A separate, depth-tested pass rather than a branch: llvmpipe runs a branch's
+// traces just those pixels again at full resolution with the trace pass's own code. They are
+// a few percent of the pixels. A separate, depth-tested pass rather than a branch: llvmpipe runs a branch's
 // code for every pixel of a block, and rejects a block by depth before shading it.
 //
 // The upsample itself runs only where the trace's classification (fs_classify, drawn first in

@@ -91,25 +91,22 @@ pub struct WaterRows {
 }
 
 impl WaterRows {
-    /// Scissors `pass`, over targets of `size`, to these rows (at least the last one); not
-    /// at all before the first frame's rows are known (`size` zero).
-    pub(crate) fn scissor(self, pass: &mut wgpu::RenderPass<'_>, size: (u32, u32)) {
-        if size.0 == 0 || size.1 == 0 {
+    /// Scissors `pass`, over targets of [`Self::size`], to these rows (at least the last
+    /// one); not at all before the first frame's rows are known (`size` zero).
+    pub(crate) fn scissor(self, pass: &mut wgpu::RenderPass<'_>) {
+        let (width, height) = self.size;
+        if width == 0 || height == 0 {
             return;
         }
-        let first = self.first.min(size.1 - 1);
-        pass.set_scissor_rect(0, first, size.0, size.1 - first);
+        let first = self.first.min(height - 1);
+        pass.set_scissor_rect(0, first, width, height - first);
     }
 
-    /// The same rows at half resolution, where texel row k covers rows 2k and 2k + 1.
+    /// The same rows at half resolution (the half-size targets, sizes rounded up), where
+    /// texel row k covers rows 2k and 2k + 1.
     pub(crate) fn halved(self) -> Self {
         Self { first: self.first / 2, size: (self.size.0.div_ceil(2), self.size.1.div_ceil(2)) }
     }
-}
-
-/// The width and height of `texture`.
-pub(crate) fn size_of(texture: &wgpu::Texture) -> (u32, u32) {
-    (texture.width(), texture.height())
 }
 
 /// Which pixels a full-screen pass shades, and its depth attachment.
@@ -166,7 +163,6 @@ pub(crate) fn fullscreen_pipeline(
             Coverage::Clears => depth_state(wgpu::CompareFunction::Always, true),
             Coverage::Marks => depth_state(wgpu::CompareFunction::Always, true),
         }),
-
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: options, targets }),
         multiview_mask: None,

@@ -4,7 +4,7 @@
 //! The boat's own pipeline layout, mesh and textures are reused; only the uniforms (the
 //! probe's camera, the mirror) and the target differ.
 
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3};
 
 use super::{color_attachment, depth_attachment, depth_state, fullscreen_pipeline, opaque, uniform_buffer, BoatPass, Coverage};
 use crate::camera::Camera;
@@ -124,10 +124,8 @@ impl ProbeRegion {
     pub fn of_box(view_proj: Mat4, bounds: (Vec3, Vec3), size: (u32, u32)) -> Self {
         let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for i in 0..8 {
-            let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
-            let (a, b) = bounds;
-            let clip = view_proj * Vec4::new(pick(1, a.x, b.x), pick(2, a.y, b.y), pick(4, a.z, b.z), 1.0);
+        for corner in box_corners(bounds) {
+            let clip = view_proj * corner.extend(1.0);
             // A corner at or behind the eye: the box's image is unbounded.
             if clip.w <= 1e-4 {
                 return Self::whole(size);
@@ -304,15 +302,11 @@ pub fn probe_projection(camera: &Camera, aspect: f32, ndc_scale: (f32, f32)) -> 
 /// reflected, so the box ends at the floor's mirror image. `None` when nothing of the boat is
 /// above the floor.
 pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3), floor: f32) -> Option<(Vec3, Vec3)> {
-    let (lo, hi) = bounds;
-    let corners = (0..8).map(|i| {
-        let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
-        model * Vec4::new(pick(1, lo.x, hi.x), pick(2, lo.y, hi.y), pick(4, lo.z, hi.z), 1.0)
-    });
     let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for c in corners {
-        min = min.min(c.truncate());
-        max = max.max(c.truncate());
+    for c in box_corners(bounds) {
+        let c = model.transform_point3(c);
+        min = min.min(c);
+        max = max.max(c);
     }
     let floor = floor.min(PROBE_PLANE);
     if max.y <= floor {
@@ -322,8 +316,15 @@ pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3), floor: f32) -> Option<(Ve
     Some((Vec3::new(min.x, mirror(max.y), min.z), Vec3::new(max.x, mirror(min.y.max(floor)), max.z)))
 }
 
+/// The eight corners of the box `(min, max)`.
+fn box_corners((lo, hi): (Vec3, Vec3)) -> [Vec3; 8] {
+    std::array::from_fn(|i| Vec3::new([lo.x, hi.x][i & 1], [lo.y, hi.y][(i >> 1) & 1], [lo.z, hi.z][(i >> 2) & 1]))
+}
+
 #[cfg(test)]
 mod tests {
+    use glam::Vec4;
+
     use super::*;
 
     #[test]
@@ -348,10 +349,8 @@ mod tests {
         let region = ProbeRegion::of_box(view_proj, bounds, size);
         let [x, y, w, h] = region.clear;
         assert!(x + w <= size.0 && y + h <= size.1 && w < size.0 && h < size.1, "{region:?}");
-        for i in 0..8 {
-            let pick = |bit: u32, a: f32, b: f32| if i & bit == 0 { a } else { b };
-            let (a, b) = bounds;
-            let clip = view_proj * Vec4::new(pick(1, a.x, b.x), pick(2, a.y, b.y), pick(4, a.z, b.z), 1.0);
+        for (i, corner) in box_corners(bounds).into_iter().enumerate() {
+            let clip = view_proj * corner.extend(1.0);
             let uv = Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
             // The lookup's region holds the corner's image, and the cleared texels a texel
             // more round it.

@@ -10,7 +10,7 @@ use wgpu::util::DeviceExt;
 
 use crate::context::Capabilities;
 use crate::passes::{
-    color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, size_of, texel_view, texture_entry_for,
+    color_attachment, depth_attachment, fullscreen_pipeline, opaque, read_only_depth_attachment, texel_view, texture_entry_for,
     uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
 };
 use crate::settings::{SsrSettings, TraceMethod, TraceResolution};
@@ -557,8 +557,8 @@ impl SsrPass {
         }
         let groups = [&targets.uniform_group, &targets.input_group];
         let trace = pipelines.map(|p| if half { vec![&p.half_classify, &p.half_guide, &p.half] } else { vec![&p.classify, &p.full] });
-        let (rows, traced) = if half { (self.rows.halved(), &targets.half.hit) } else { (self.rows, &targets.hit) };
-        let draw = trace.as_deref().map(|t| Draw { pipelines: t, groups: &groups, rows, size: size_of(&traced.texture) });
+        let rows = if half { self.rows.halved() } else { self.rows };
+        let draw = trace.as_deref().map(|t| Draw { pipelines: t, groups: &groups, rows });
         let mask = if half { &targets.half.mask } else { &targets.trace_mask };
         let depth = Some(Depth::Clear(&mask.view));
         fullscreen_pass(encoder, "SsrPass::trace", &attachments, depth, draw, timestamps.trace);
@@ -570,14 +570,14 @@ impl SsrPass {
                 color_attachment(&targets.retrace_wanted.view, clear),
             ];
             let mask = Some(Depth::Clear(&targets.trace_mask.view));
-            let (rows, size) = (self.rows, size_of(&targets.hit.texture));
+            let rows = self.rows;
             let upsample_pipelines = [&pipelines.upsample_classify, &pipelines.upsample];
-            let upsample = Some(Draw { pipelines: &upsample_pipelines, groups: &groups[..3], rows, size });
+            let upsample = Some(Draw { pipelines: &upsample_pipelines, groups: &groups[..3], rows });
             fullscreen_pass(encoder, "SsrPass::upsample", &attachments, mask, upsample, timestamps.upsample);
             let attachments = [color_attachment(&targets.hit.view, None), color_attachment(&targets.fetches.view, None)];
             let mask = Some(Depth::Narrow(&targets.trace_mask.view));
             let retrace_pipelines = [&pipelines.retrace_classify, &pipelines.retrace];
-            let retrace = Some(Draw { pipelines: &retrace_pipelines, groups: &groups, rows, size });
+            let retrace = Some(Draw { pipelines: &retrace_pipelines, groups: &groups, rows });
             fullscreen_pass(encoder, "SsrPass::retrace", &attachments, mask, retrace, timestamps.retrace);
             return;
         }
@@ -627,12 +627,11 @@ enum Depth<'a> {
 }
 
 /// What a full-screen pass draws: the triangle with each pipeline in turn, over the bind
-/// groups (group 0 first), on the rows that can show water of targets of `size`.
+/// groups (group 0 first), on the rows that can show water.
 struct Draw<'a> {
     pipelines: &'a [&'a wgpu::RenderPipeline],
     groups: &'a [&'a wgpu::BindGroup],
     rows: WaterRows,
-    size: (u32, u32),
 }
 
 /// A render pass over `attachments` and `depth` that makes `draw`, or draws nothing.
@@ -657,7 +656,7 @@ fn fullscreen_pass(
         multiview_mask: None,
     });
     if let Some(draw) = draw {
-        draw.rows.scissor(&mut pass, draw.size);
+        draw.rows.scissor(&mut pass);
         for (index, group) in draw.groups.iter().enumerate() {
             pass.set_bind_group(index as u32, *group, &[]);
         }

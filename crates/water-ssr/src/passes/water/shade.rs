@@ -371,8 +371,8 @@ impl WaterShadePass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        // The frame's size, not the texture's: the output may be a view of part of one.
-        self.rows.scissor(&mut pass, self.rows.size);
+        // Over the frame's size, not the texture's: the output may be a view of part of one.
+        self.rows.scissor(&mut pass);
         pass.set_bind_group(0, &self.uniform_group, &[]);
         for (index, group) in groups.iter().enumerate() {
             pass.set_bind_group(index as u32 + 1, *group, &[]);
