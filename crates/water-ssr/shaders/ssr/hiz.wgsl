@@ -37,21 +37,20 @@ fn hiz_level_size(level: u32) -> vec2<f32> {
     return vec2<f32>(pyramid_layout.levels[level].yz);
 }
 
-// Whether the ray at `p` lies behind the finest stored surface; fills `hit` (a candidate
-// for the exact test) when it does and the gap is within the thickness. `exit_z` is the ray's
-// depth where it leaves the texel: the gap is measured from the ray's nearest depth over the
-// texel, so that a ray toward the eye, which crosses the surface inside the texel, has none.
-fn hiz_finest_test(p: vec3<f32>, exit_z: f32, hit: ptr<function, Hit>) -> bool {
-    let uv = p.xy;
-    let texel = texel_at(uv);
-    let surface_z = pyramid_depth(vec2<u32>(texel), 0u);
-    (*hit).fetches += 1u;
+// Whether the ray at `p` lies behind `surface_z`, the finest stored surface of its texel;
+// fills `hit` (a candidate for the exact test) when it does and the gap is within the
+// thickness. `exit_z` is the ray's depth where it leaves the texel: the gap is measured from
+// the ray's nearest depth over the texel, so that a ray toward the eye, which crosses the
+// surface inside the texel, has none. The depth is the one the walk fetched for the cell:
+// at the finest level the cell is the texel, and fetching it again cost every step of every
+// ray twice over on llvmpipe, which runs a branch's code for a whole block of pixels.
+fn hiz_finest_test(p: vec3<f32>, exit_z: f32, surface_z: f32, hit: ptr<function, Hit>) -> bool {
     if p.z < surface_z {
         return false;
     }
     let gap = eye_depth(min(p.z, exit_z)) - eye_depth(surface_z);
     if gap <= ssr.thickness && surface_z < 1.0 {
-        (*hit).uv = uv;
+        (*hit).uv = p.xy;
         (*hit).gap = max(gap, 0.0);
         (*hit).found = true;
     }
@@ -140,7 +139,7 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
                 t = max(t, t_plane);
                 if level == 0 {
                     let q = hiz_at(ray, t);
-                    if hiz_finest_test(q, q.z, &hit) && hit.found {
+                    if hiz_finest_test(q, q.z, surface_z, &hit) && hit.found {
                         resume = t_cell;
                         break;
                     }
@@ -167,7 +166,7 @@ fn hiz_trace_ray(origin: vec3<f32>, dir: vec3<f32>, texel: vec2<i32>) -> Hit {
             }
         } else if level == 0 {
             // Behind the finest stored surface: a hit, or a pass behind a thick one.
-            if hiz_finest_test(p, hiz_at(ray, t_cell).z, &hit) {
+            if hiz_finest_test(p, hiz_at(ray, t_cell).z, surface_z, &hit) {
                 if !hit.found && was_front && has_flag(SSR_EXACT) {
                     hit.uv = p.xy;
                     hit.passed_behind = true;
