@@ -6,8 +6,9 @@
 // up by UV, so each texel takes the min over every texel of the level below whose rectangle
 // overlaps its own: 2x2 for even sizes, up to 3x3 along odd edges, where the halved size no
 // longer divides evenly. So a texel is never behind any depth under its rectangle, which is
-// what lets the trace skip a whole cell that the ray is in front of. One dispatch a level,
-// then one workgroup finds the occupied bounds: the UV rectangle of the texels of level
+// what lets the trace skip a whole cell that the ray is in front of. One dispatch a level
+// (level 1 and the copy into level 0 in one, `copy_reduce`, where there is a level 1), then
+// one workgroup finds the occupied bounds: the UV rectangle of the texels of level
 // BOUNDS_LEVEL nearer than the far plane, so that Hi-Z can skip a ray whose screen path
 // misses everything drawn. Needs ssr/pyramid_layout.wgsl.
 
@@ -36,6 +37,39 @@ fn footprint(x: u32, n: u32, m: u32) -> vec2<u32> {
     let first = (x * n) / m;
     let last = ((x + 1u) * n + m - 1u) / m - 1u;
     return vec2<u32>(first, min(last, n - 1u));
+}
+
+// The end (exclusive) of the finer texels that coarser texel `x` owns: [first, end) over
+// every x partitions the finer axis, where the footprints overlap along odd edges.
+fn owned_end(x: u32, n: u32, m: u32) -> u32 {
+    return ((x + 1u) * n) / m;
+}
+
+// Level 1 from the depth itself, writing level 0 on the way: each invocation copies the
+// depth texels it owns and takes the min over its whole footprint. One pass over the depth
+// instead of a copy and a reduction that reads the copy back (the copy alone was a dispatch
+// of one invocation a pixel).
+@compute @workgroup_size(8, 8)
+fn copy_reduce(@builtin(global_invocation_id) id: vec3<u32>) {
+    let coarser = pyramid_layout.levels[1];
+    let finer = pyramid_layout.levels[0];
+    if id.x >= coarser.y || id.y >= coarser.z {
+        return;
+    }
+    let fx = footprint(id.x, finer.y, coarser.y);
+    let fy = footprint(id.y, finer.z, coarser.z);
+    let owned = vec2<u32>(owned_end(id.x, finer.y, coarser.y), owned_end(id.y, finer.z, coarser.z));
+    var nearest = 1.0;
+    for (var y = fy.x; y <= fy.y; y++) {
+        for (var x = fx.x; x <= fx.y; x++) {
+            let depth = load_depth(depth_in, vec2<i32>(vec2<u32>(x, y)));
+            nearest = min(nearest, depth);
+            if x < owned.x && y < owned.y {
+                pyramid[texel_index(finer, x, y)] = depth;
+            }
+        }
+    }
+    pyramid[texel_index(coarser, id.x, id.y)] = nearest;
 }
 
 @compute @workgroup_size(8, 8)

@@ -83,7 +83,8 @@ pub struct DepthPyramid {
     pub layout_buffer: wgpu::Buffer,
     /// Size of level 0.
     pub size: (u32, u32),
-    /// Bind group of level `i`'s dispatch (0: the copy of the depth).
+    /// Bind group of level `i`'s dispatch (0: the copy of the depth, dispatched only where
+    /// there is no level 1 to write it).
     groups: Vec<wgpu::BindGroup>,
 }
 
@@ -124,12 +125,16 @@ impl DepthPyramid {
     }
 }
 
-/// Builds a [`DepthPyramid`]: a copy of the depth into level 0, one min reduction per level,
-/// then the occupied bounds.
+/// Builds a [`DepthPyramid`]: a copy of the depth into level 0 and level 1's min reduction
+/// from the depth in one dispatch, one min reduction per further level, then the occupied
+/// bounds.
 pub struct DepthPyramidPass {
     depth: DepthReads,
     layout: wgpu::BindGroupLayout,
+    /// Level 0 alone, for a pyramid of one level.
     copy_pipeline: wgpu::ComputePipeline,
+    /// Level 0 and level 1 in one dispatch over level 1.
+    copy_reduce_pipeline: wgpu::ComputePipeline,
     reduce_pipeline: wgpu::ComputePipeline,
     bounds_pipeline: wgpu::ComputePipeline,
 }
@@ -141,7 +146,7 @@ const WORKGROUP: u32 = 8;
 pub const DEPTH_SAMPLER: (u32, u32) = (0, 4);
 
 impl DepthPyramidPass {
-    /// The three compute pipelines.
+    /// The compute pipelines.
     pub fn new(device: &wgpu::Device) -> Self {
         let caps = crate::context::Capabilities::of(device);
         let compute = wgpu::ShaderStages::COMPUTE;
@@ -162,6 +167,7 @@ impl DepthPyramidPass {
         let pipeline = |label: &str, entry: &str| crate::passes::compute_pipeline(device, label, &[&layout], &module, entry);
         Self {
             copy_pipeline: pipeline("DepthPyramidPass::copy_pipeline", "copy_level0"),
+            copy_reduce_pipeline: pipeline("DepthPyramidPass::copy_reduce_pipeline", "copy_reduce"),
             reduce_pipeline: pipeline("DepthPyramidPass::reduce_pipeline", "reduce"),
             bounds_pipeline: pipeline("DepthPyramidPass::bounds_pipeline", "bounds"),
             depth,
@@ -204,9 +210,10 @@ impl DepthPyramidPass {
         Some(DepthPyramid { buffer, layout, layout_buffer, size, groups })
     }
 
-    /// Records the copy, every reduction and the bounds, one dispatch each, in one compute
-    /// pass (each dispatch sees the previous one's writes), then the bounds' copy into the
-    /// layout uniform ([`PyramidLayoutUniform::occupied`]).
+    /// Records the copy (with level 1's reduction where there is a level 1), every further
+    /// reduction and the bounds, one dispatch each, in one compute pass (each dispatch sees
+    /// the previous one's writes), then the bounds' copy into the layout uniform
+    /// ([`PyramidLayoutUniform::occupied`]).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -215,8 +222,14 @@ impl DepthPyramidPass {
     ) {
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("DepthPyramidPass::pass"), timestamp_writes: timestamps });
-        for (level, group) in pyramid.groups.iter().enumerate() {
-            pass.set_pipeline(if level == 0 { &self.copy_pipeline } else { &self.reduce_pipeline });
+        // Level 0 is written by level 1's dispatch where there is one.
+        let fused = pyramid.groups.len() > 1;
+        for (level, group) in pyramid.groups.iter().enumerate().skip(usize::from(fused)) {
+            pass.set_pipeline(match level {
+                0 => &self.copy_pipeline,
+                1 => &self.copy_reduce_pipeline,
+                _ => &self.reduce_pipeline,
+            });
             pass.set_bind_group(0, group, &[]);
             let (w, h) = level_size(pyramid.size, level as u32);
             pass.dispatch_workgroups(w.div_ceil(WORKGROUP), h.div_ceil(WORKGROUP), 1);
