@@ -92,6 +92,25 @@ fn pyramid_matches_a_cpu_min_reduction_at_an_odd_size() {
     common::assert_clean(&ctx);
 }
 
+/// A 1x1 target has a pyramid of one level, which no level-1 dispatch writes: the copy alone
+/// must fill it (the buffer starts zeroed, a depth no render leaves).
+#[test]
+fn a_one_pixel_pyramid_is_its_depth() {
+    let ctx = context();
+    let size = (1, 1);
+    let config = RendererConfig { size, output_format: OFFSCREEN_FORMAT, debug_outputs: false };
+    let mut renderer = Renderer::new(&ctx, config, Scene::default(), SsrSettings::default()).unwrap();
+    let target = Offscreen::new(&ctx.device, size).unwrap();
+    target.render(&ctx, &mut renderer, &FrameInput { camera: Camera::default(), time: 0.0 }).unwrap();
+    let depth = read_r32f(&ctx.device, &ctx.queue, &renderer.targets().scene_depth.texture, 0).unwrap();
+    assert!(depth.data[0] > 0.0, "a rendered depth is never the zeroed buffer's 0: {}", depth.data[0]);
+    let pyramid = renderer.water_targets().ssr.pyramid.as_ref().expect("Vulkan has compute: the pyramid is built");
+    assert_eq!(pyramid.levels(), 1);
+    let got = pyramid.read_level(&ctx.device, &ctx.queue, 0).unwrap();
+    assert_eq!(got.data, depth.data, "level 0 of a 1x1 pyramid");
+    common::assert_clean(&ctx);
+}
+
 /// The UV rectangle `[min x, min y, max x, max y]` of the texels of `level` nearer than the
 /// far plane; `None` when there are none.
 fn occupied_bounds(level: &ScalarImage) -> Option<[f32; 4]> {

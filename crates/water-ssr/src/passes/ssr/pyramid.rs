@@ -223,7 +223,7 @@ impl DepthPyramidPass {
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("DepthPyramidPass::pass"), timestamp_writes: timestamps });
         // Level 0 is written by level 1's dispatch where there is one.
-        let fused = pyramid.groups.len() > 1;
+        let fused = pyramid.levels() > 1;
         for (level, group) in pyramid.groups.iter().enumerate().skip(usize::from(fused)) {
             pass.set_pipeline(match level {
                 0 => &self.copy_pipeline,
