@@ -1,6 +1,8 @@
 //! `water-ssr bench`: frame and per-pass GPU times of every method and resolution, with
 //! the depth fetches per water pixel and each trace's cost against the seed's march, as a
-//! table and as JSON, and optionally a Chrome trace and a plot ([`output`]).
+//! table and as JSON, and optionally a Chrome trace and a plot ([`output`]). The
+//! configurations at one size take turns frame by frame, so that they are compared at the
+//! same machine speed.
 
 mod output;
 
@@ -43,7 +45,8 @@ pub struct BenchArgs {
     /// probe and its lookup) or all.
     #[arg(long, default_value = "none", value_name = "none|planar|all")]
     pub fallback: String,
-    /// Timed frames per method and size; the waves move 1/60 s a frame.
+    /// Timed frames per configuration (method, trace resolution, fallback) and size; the
+    /// configurations at one size take turns frame by frame. The waves move 1/60 s a frame.
     #[arg(long, default_value_t = 60)]
     pub frames: u32,
     /// Frames rendered first and not timed (shader compilation, caches).
@@ -187,22 +190,21 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     progress.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames {msg}").expect("a valid template"));
     let mut runs = Vec::with_capacity(total);
     for &size in &sizes {
+        let mut configs = Vec::new();
         for &method in &methods {
             for &resolution in &resolutions {
                 for &fallback in &fallbacks {
-                    let what = format!("{method} at {}x{}, {} resolution, fallback {}", size.0, size.1, resolution.name(), fallback.name());
-                    progress.set_message(what.clone());
-                    let settings = SsrSettings { method, resolution, fallback, ..ssr.clone() };
-                    let job = Job { ctx: &ctx, scene: &scene, camera, ssr: &settings, size, frames: a.frames, warmup: a.warmup };
-                    let mut run = time_one(&job, &progress).with_context(|| what.clone())?;
-                    run.default = is_default
+                    let default = is_default
                         && method == TraceMethod::default()
                         && resolution == TraceResolution::default()
                         && fallback == Fallback::default();
-                    runs.push(run);
+                    configs.push(Config { settings: SsrSettings { method, resolution, fallback, ..ssr.clone() }, default });
                 }
             }
         }
+        progress.set_message(format!("{}x{}: {} configurations, interleaved", size.0, size.1, configs.len()));
+        let job = Job { ctx: &ctx, scene: &scene, camera, size, frames: a.frames, warmup: a.warmup };
+        runs.extend(time_size(&job, &configs, &progress)?);
     }
     progress.finish_and_clear();
     fill_ratios(&mut runs);
@@ -236,69 +238,101 @@ fn no_ssr_flags() -> anyhow::Result<SsrArgs> {
     Ok(SsrArgs::from_arg_matches(&matches)?)
 }
 
-/// What one timed run needs.
+/// What the timed runs at one size share.
 struct Job<'a> {
     ctx: &'a GpuContext,
     scene: &'a water_ssr::Scene,
     camera: water_ssr::Camera,
-    ssr: &'a SsrSettings,
     size: (u32, u32),
     frames: u32,
     warmup: u32,
 }
 
-fn time_one(job: &Job<'_>, progress: &indicatif::ProgressBar) -> anyhow::Result<Run> {
+/// One configuration to time: its settings, and whether they are the defaults.
+struct Config {
+    settings: SsrSettings,
+    default: bool,
+}
+
+impl Config {
+    fn describe(&self, size: (u32, u32)) -> String {
+        let s = &self.settings;
+        format!("{} at {}x{}, {} resolution, fallback {}", s.method.name(), size.0, size.1, s.resolution.name(), s.fallback.name())
+    }
+}
+
+/// One configuration's renderer and the times it has gathered.
+struct Timed {
+    renderer: Renderer,
+    frames: Vec<f64>,
+    passes: BTreeMap<&'static str, Vec<f64>>,
+    timeline: Vec<water_ssr::PassTimings>,
+}
+
+/// Times every configuration at one size, taking turns frame by frame. A machine's speed can
+/// drift within a run (lavapipe here: by a fifth or more from one minute to the next, see
+/// docs/performance.md), and configurations timed one after the other would then be compared
+/// across different speeds; taking turns, a drift falls on all of them alike.
+fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBar) -> anyhow::Result<Vec<Run>> {
     let ctx = job.ctx;
     let config = RendererConfig { size: job.size, output_format: OFFSCREEN_FORMAT, debug_outputs: false };
-    let mut renderer = Renderer::new(ctx, config, job.scene.clone(), job.ssr.clone())?;
+    let mut timed = Vec::with_capacity(configs.len());
+    for c in configs {
+        let renderer = Renderer::new(ctx, config, job.scene.clone(), c.settings.clone()).with_context(|| c.describe(job.size))?;
+        timed.push(Timed { renderer, frames: Vec::new(), passes: BTreeMap::new(), timeline: Vec::new() });
+    }
     let target = Offscreen::new(&ctx.device, job.size)?;
-    let mut frames = Vec::new();
-    let mut timeline = Vec::new();
-    let mut passes: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
     for i in 0..job.warmup + job.frames {
         let input = FrameInput { camera: job.camera, time: i as f32 / 60.0 };
-        let start = std::time::Instant::now();
-        let timings = target.render(ctx, &mut renderer, &input)?;
-        progress.inc(1);
-        if i < job.warmup {
-            continue;
-        }
-        match timings {
-            Some(t) => {
-                frames.push(t.span_ms);
-                for &(name, ms) in &t.passes {
-                    passes.entry(name).or_default().push(ms);
-                }
-                timeline.push(t);
+        for (t, c) in timed.iter_mut().zip(configs) {
+            let start = std::time::Instant::now();
+            let timings = target.render(ctx, &mut t.renderer, &input).with_context(|| c.describe(job.size))?;
+            progress.inc(1);
+            if i < job.warmup {
+                continue;
             }
-            None => {
-                ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
-                frames.push(start.elapsed().as_secs_f64() * 1e3);
+            match timings {
+                Some(timings) => {
+                    t.frames.push(timings.span_ms);
+                    for &(name, ms) in &timings.passes {
+                        t.passes.entry(name).or_default().push(ms);
+                    }
+                    t.timeline.push(timings);
+                }
+                None => {
+                    ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
+                    t.frames.push(start.elapsed().as_secs_f64() * 1e3);
+                }
             }
         }
     }
-    let (fetches_mean, fetches_p99) = fetches(job)?;
-    progress.inc(1);
-    Ok(Run {
-        method: job.ssr.method.name(),
-        width: job.size.0,
-        height: job.size.1,
-        trace_res: job.ssr.resolution.name(),
-        fallback: job.ssr.fallback.name(),
-        default: false,
-        frame: Stats::of(&frames),
-        passes: passes.into_iter().map(|(name, v)| (name, Stats::of(&v))).collect(),
-        fetches_mean,
-        fetches_p99,
-        trace_vs_linear: None,
-        timeline,
-    })
+    let mut runs = Vec::with_capacity(configs.len());
+    for (t, c) in timed.into_iter().zip(configs) {
+        drop(t.renderer);
+        let (fetches_mean, fetches_p99) = fetches(job, &c.settings).with_context(|| c.describe(job.size))?;
+        progress.inc(1);
+        runs.push(Run {
+            method: c.settings.method.name(),
+            width: job.size.0,
+            height: job.size.1,
+            trace_res: c.settings.resolution.name(),
+            fallback: c.settings.fallback.name(),
+            default: c.default,
+            frame: Stats::of(&t.frames),
+            passes: t.passes.into_iter().map(|(name, v)| (name, Stats::of(&v))).collect(),
+            fetches_mean,
+            fetches_p99,
+            trace_vs_linear: None,
+            timeline: t.timeline,
+        });
+    }
+    Ok(runs)
 }
 
 /// Fetches per visible water pixel, from one frame with the trace data read back.
-fn fetches(job: &Job<'_>) -> anyhow::Result<(f64, f64)> {
+fn fetches(job: &Job<'_>, ssr: &SsrSettings) -> anyhow::Result<(f64, f64)> {
     let config = RendererConfig { size: job.size, output_format: OFFSCREEN_FORMAT, debug_outputs: true };
-    let mut renderer = Renderer::new(job.ctx, config, job.scene.clone(), job.ssr.clone())?;
+    let mut renderer = Renderer::new(job.ctx, config, job.scene.clone(), ssr.clone())?;
     let target = Offscreen::new(&job.ctx.device, job.size)?;
     target.render(job.ctx, &mut renderer, &FrameInput { camera: job.camera, time: 0.0 })?;
     let (_, aux) = water_ssr::offscreen::read_debug(job.ctx, &renderer)?.context("the renderer has no debug outputs")?;
