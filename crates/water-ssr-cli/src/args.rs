@@ -64,9 +64,20 @@ pub fn parse_fallback(s: &str) -> Result<Fallback, String> {
     })
 }
 
-/// SSR tracing options; unset ones keep the defaults.
+/// SSR options; unset ones keep the defaults.
 #[derive(Args, Debug, Clone)]
 pub struct SsrArgs {
+    #[command(flatten)]
+    pub choice: SsrChoiceArgs,
+    #[command(flatten)]
+    pub tuning: SsrTuningArgs,
+}
+
+/// Which tracer runs, at which resolution, with which fallback: what `compare`'s and
+/// `bench`'s own `--method` lists choose for each of their runs, so they take only
+/// [`SsrTuningArgs`].
+#[derive(Args, Debug, Clone, Default)]
+pub struct SsrChoiceArgs {
     /// Tracing method: linear (the seed's view-space march), dda (screen-space DDA) or hiz
     /// (min-depth pyramid) [default: hiz].
     #[arg(long, value_parser = parse_method, value_name = "linear|dda|hiz")]
@@ -75,6 +86,16 @@ pub struct SsrArgs {
     /// upsample) [default: full].
     #[arg(long, value_parser = parse_resolution, value_name = "full|half")]
     pub trace_res: Option<TraceResolution>,
+    /// What fills the reflection where the trace has no answer: none (the sky) or planar (a
+    /// mirrored, reduced-resolution render of the boat, read along each reflected ray)
+    /// [default: none].
+    #[arg(long, value_parser = parse_fallback, value_name = "none|planar")]
+    pub fallback: Option<Fallback>,
+}
+
+/// How the tracers and the fallback work, whichever runs.
+#[derive(Args, Debug, Clone)]
+pub struct SsrTuningArgs {
     /// dda/hiz: assumed surface thickness in metres [default: 0.8].
     #[arg(long, allow_negative_numbers = true)]
     pub thickness: Option<f32>,
@@ -123,11 +144,6 @@ pub struct SsrArgs {
     /// Turn the binary-search refinement off.
     #[arg(long)]
     pub no_refine: bool,
-    /// What fills the reflection where the trace has no answer: none (the sky) or planar (a
-    /// mirrored, reduced-resolution render of the boat, read along each reflected ray)
-    /// [default: none].
-    #[arg(long, value_parser = parse_fallback, value_name = "none|planar")]
-    pub fallback: Option<Fallback>,
     /// planar: probe resolution as a fraction of the output's per axis, 0.125..1 [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     pub probe_scale: Option<f32>,
@@ -140,14 +156,26 @@ pub struct SsrArgs {
 impl SsrArgs {
     /// `d` with the given overrides, validated.
     pub fn apply(&self, d: SsrSettings) -> Result<SsrSettings, water_ssr::SettingsError> {
+        let choice = &self.choice;
         let s = SsrSettings {
-            method: self.method.unwrap_or(d.method),
-            resolution: self.trace_res.unwrap_or(d.resolution),
+            method: choice.method.unwrap_or(d.method),
+            resolution: choice.trace_res.unwrap_or(d.resolution),
+            fallback: choice.fallback.unwrap_or(d.fallback),
+            ..self.tuning.apply(d)
+        };
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+impl SsrTuningArgs {
+    /// `d` with the tuning overrides; not validated ([`SsrArgs::apply`] validates).
+    fn apply(&self, d: SsrSettings) -> SsrSettings {
+        SsrSettings {
             thickness: self.thickness.unwrap_or(d.thickness),
             stride: self.stride.unwrap_or(d.stride),
             jitter: self.jitter.unwrap_or(d.jitter),
             max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
-            hiz_start_steps: d.hiz_start_steps,
             validation: if self.no_validation {
                 HitValidation::off()
             } else {
@@ -164,16 +192,14 @@ impl SsrArgs {
             refine: d.refine && !self.no_refine,
             refine_steps: self.refine_steps.unwrap_or(d.refine_steps),
             refine_bias: self.refine_bias.unwrap_or(d.refine_bias),
-            fallback: self.fallback.unwrap_or(d.fallback),
             reshade: d.reshade && !self.no_reshade,
             planar: PlanarSettings {
                 scale: self.probe_scale.unwrap_or(d.planar.scale),
                 margin: self.probe_margin.unwrap_or(d.planar.margin),
                 ..d.planar
             },
-        };
-        s.validate()?;
-        Ok(s)
+            ..d
+        }
     }
 }
 

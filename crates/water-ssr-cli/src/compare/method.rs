@@ -62,26 +62,32 @@ impl Method {
         }
     }
 
-    /// The SSR settings that run this method, starting from the user's (flag-adjusted) ones:
-    /// the method and, for `linear`, validation off and the camera's colour at hits; for `hiz+planar` and `planar`, the planar
-    /// fallback (and for `planar`, the trace off and the peers' lookup); everything else as
-    /// the user set it.
-    pub fn settings(self, user: &SsrSettings) -> SsrSettings {
+    /// The tracer, its resolution and the fallback of this method, whatever the user's
+    /// settings say (a scene file's `[ssr]` table may name others): each row of the report is
+    /// the method it is named after.
+    fn pinned(self) -> (TraceMethod, TraceResolution, Fallback) {
+        use {Fallback::*, TraceMethod::*, TraceResolution::*};
         match self {
-            Method::Linear => SsrSettings { method: TraceMethod::Linear, validation: HitValidation::off(), reshade: false, ..user.clone() },
-            Method::LinearValidated => SsrSettings { method: TraceMethod::Linear, ..user.clone() },
-            Method::Dda => SsrSettings { method: TraceMethod::Dda, ..user.clone() },
-            Method::HiZ => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Full, ..user.clone() },
-            Method::HiZHalf => SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Half, ..user.clone() },
-            Method::HiZPlanar => {
-                SsrSettings { method: TraceMethod::HiZ, resolution: TraceResolution::Full, fallback: Fallback::Planar, ..user.clone() }
-            }
-            Method::Planar => SsrSettings {
-                enabled: false,
-                fallback: Fallback::Planar,
-                planar: PlanarSettings { lookup: ProbeLookup::Offset, ..user.planar },
-                ..user.clone()
-            },
+            Method::Linear | Method::LinearValidated => (Linear, Full, None),
+            Method::Dda => (Dda, Full, None),
+            Method::HiZ => (HiZ, Full, None),
+            Method::HiZHalf => (HiZ, Half, None),
+            // The trace is off: the method is only what the settings hold.
+            Method::HiZPlanar | Method::Planar => (HiZ, Full, Planar),
+        }
+    }
+
+    /// The SSR settings that run this method, starting from the user's (flag-adjusted) ones:
+    /// the tracer, resolution and fallback of [`Self::pinned`]; for `linear`, validation off
+    /// and the camera's colour at hits; for `planar`, the trace off and the peers' lookup;
+    /// everything else as the user set it.
+    pub fn settings(self, user: &SsrSettings) -> SsrSettings {
+        let (method, resolution, fallback) = self.pinned();
+        let s = SsrSettings { method, resolution, fallback, ..user.clone() };
+        match self {
+            Method::Linear => SsrSettings { validation: HitValidation::off(), reshade: false, ..s },
+            Method::Planar => SsrSettings { enabled: false, planar: PlanarSettings { lookup: ProbeLookup::Offset, ..s.planar }, ..s },
+            _ => s,
         }
     }
 
@@ -120,5 +126,31 @@ mod tests {
         let planar = Method::Planar.settings(&user);
         assert!(!planar.enabled && planar.fallback == Fallback::Planar && planar.planar.lookup == ProbeLookup::Offset);
         assert_eq!(Method::HiZPlanar.settings(&user), SsrSettings { fallback: Fallback::Planar, ..user });
+    }
+
+    #[test]
+    fn a_scene_files_tracer_choice_does_not_change_what_a_method_runs() {
+        // What a scene file's [ssr] table may hold: another tracer, half resolution, the
+        // fallback on.
+        let user = SsrSettings {
+            method: TraceMethod::Dda,
+            resolution: TraceResolution::Half,
+            fallback: Fallback::Planar,
+            thickness: 0.5,
+            ..SsrSettings::default()
+        };
+        for m in Method::ALL {
+            let s = m.settings(&user);
+            let expected = match m {
+                Method::Linear | Method::LinearValidated => (TraceMethod::Linear, TraceResolution::Full, Fallback::None),
+                Method::Dda => (TraceMethod::Dda, TraceResolution::Full, Fallback::None),
+                Method::HiZ => (TraceMethod::HiZ, TraceResolution::Full, Fallback::None),
+                Method::HiZHalf => (TraceMethod::HiZ, TraceResolution::Half, Fallback::None),
+                Method::HiZPlanar | Method::Planar => (TraceMethod::HiZ, TraceResolution::Full, Fallback::Planar),
+            };
+            assert_eq!((s.method, s.resolution, s.fallback), expected, "{}", m.name());
+            // The tuning is the user's.
+            assert_eq!(s.thickness, 0.5, "{}", m.name());
+        }
     }
 }

@@ -14,7 +14,7 @@ use water_ssr::{Camera, Fallback, FrameInput, GpuContext, Offscreen, Renderer, R
 use water_ssr_reference::heatmap::heat_map;
 use water_ssr_reference::{compare, fallback_effect, Case, GpuFrame, MetricsConfig, ReferenceImage, Suite};
 
-use crate::args::{CameraArgs, SsrArgs};
+use crate::args::{CameraArgs, SsrArgs, SsrChoiceArgs, SsrTuningArgs};
 use crate::output::{check_writable, write_file, write_png};
 use crate::scene_args::SceneArgs;
 use crate::UsageError;
@@ -63,8 +63,9 @@ pub struct CompareArgs {
     pub list: bool,
     #[command(flatten)]
     pub scene: SceneArgs,
+    /// The tracers' tuning; which tracer, resolution and fallback run is `--method`'s.
     #[command(flatten)]
-    pub ssr: SsrArgs,
+    pub ssr: SsrTuningArgs,
 }
 
 /// Runs `compare`.
@@ -84,7 +85,8 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     if a.report.is_some() && a.out_dir.is_none() {
         return Err(UsageError("--report needs --out-dir for its heat maps".into()).into());
     }
-    let resolved = a.scene.resolve(&no_camera_flags()?, &a.ssr)?;
+    let ssr = SsrArgs { choice: SsrChoiceArgs::default(), tuning: a.ssr.clone() };
+    let resolved = a.scene.resolve(&no_camera_flags()?, &ssr)?;
     let heat_maps = plan_outputs(&a, &cases, &methods)?;
 
     let ctx = GpuContext::new_headless().context("cannot start the GPU")?;
