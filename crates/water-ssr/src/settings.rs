@@ -315,8 +315,8 @@ pub struct PlanarSettings {
     /// of the screen's size (at `scale` 1): cost, the probe's pixels grow by `(1 + margin)^2`.
     pub margin: f32,
     /// [`ProbeLookup::Ray`]: march steps along the mirrored ray inside the mirrored boat's
-    /// bounding box, in 1..=64, then half as many bisection steps. Cost: one probe-depth fetch
-    /// each, only where the ray meets the box.
+    /// bounding box, in 1..=64, then six bisection steps (`PROBE_BISECTIONS` in
+    /// `planar.wgsl`). Cost: one probe-depth fetch each, only where the ray meets the box.
     pub steps: u32,
     /// How the probe is read.
     pub lookup: ProbeLookup,
