@@ -30,9 +30,6 @@
 @group(1) @binding(9) var probe_depth: depth_texture;
 // The scene's normals turned toward the camera; a 1x1 zero stand-in without them.
 @group(1) @binding(10) var scene_normal: texture_2d<f32>;
-// 1 where the first shading pass found the probe lookup needed (`Shaded::probe_wanted`),
-// read by the fallback's classification alone (group 2: the first pass writes it).
-@group(2) @binding(0) var probe_wanted: texture_2d<f32>;
 
 // Water this close to the probe's plane (y = 0, planar.wgsl's mirror), in metres, with a
 // normal this close to straight up, is flat: the planar probe is its exact mirror image.
@@ -221,31 +218,29 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(shade(vec2<i32>(position.xy), surface.xyz).color, 1.0);
 }
 
-// With the fallback on, the first shading pass also writes `probe_wanted`, and a second pass
-// shades again the pixels where it is set, with the lookup: this entry marks them in that
-// pass's mask (its pipeline writes the near plane where it does not discard), and the shading
-// with the lookup runs where the mask is marked. On llvmpipe every pixel pays for all the
-// code of a shader, taken or not: the lookup on every water pixel doubled the pass, and
-// deciding here from the shading's own inputs cost as much again as this one texel read
-// (docs/method.md, "The planar fallback").
-@fragment
-fn fs_probe_classify(@builtin(position) position: vec4<f32>) {
-    if textureLoad(probe_wanted, vec2<i32>(position.xy), 0).x < 0.5 {
-        discard;
-    }
+// The depth the first shading pass writes into the fallback's mask: the near plane where the
+// probe lookup is wanted, the far plane (the mask's clear) elsewhere.
+fn mask_depth(s: Shaded) -> f32 {
+    return select(1.0, 0.0, s.probe_wanted);
 }
 
 struct MarkingOutput {
     @location(0) color: vec4<f32>,
-    @location(1) probe_wanted: vec4<f32>,
+    @builtin(frag_depth) mask: f32,
 };
 
-// The first pass with the fallback on: the shading without the lookup, and where it is wanted.
+// The first pass with the fallback on: the shading without the lookup, marking the mask
+// where it is wanted; a second pass, depth-tested against the mask, shades those pixels
+// again with the lookup (fs_main with PROBE_COMPILED). On llvmpipe every pixel pays for all
+// the code of a shader, taken or not: the lookup on every water pixel doubled the pass. The
+// shader's own depth output costs less than what it replaces, an `R8Unorm` "wanted" target
+// with its clear and a pass reading it to mark the mask (docs/method.md, "The planar
+// fallback").
 @fragment
 fn fs_main_marking(@builtin(position) position: vec4<f32>) -> MarkingOutput {
     let surface = water_at(position);
     let s = shade(vec2<i32>(position.xy), surface.xyz);
-    return MarkingOutput(vec4<f32>(s.color, 1.0), vec4<f32>(select(0.0, 1.0, s.probe_wanted)));
+    return MarkingOutput(vec4<f32>(s.color, 1.0), mask_depth(s));
 }
 
 struct DebugOutput {
@@ -267,13 +262,13 @@ struct DebugMarkingOutput {
     @location(0) color: vec4<f32>,
     @location(1) reflection: vec4<f32>,
     @location(2) aux: vec4<f32>,
-    @location(3) probe_wanted: vec4<f32>,
+    @builtin(frag_depth) mask: f32,
 };
 
-// fs_debug with the fallback on: also where the lookup is wanted.
+// fs_debug with the fallback on: also marks the mask where the lookup is wanted.
 @fragment
 fn fs_debug_marking(@builtin(position) position: vec4<f32>) -> DebugMarkingOutput {
     let surface = water_at(position);
     let s = shade(vec2<i32>(position.xy), surface.xyz);
-    return DebugMarkingOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux, vec4<f32>(select(0.0, 1.0, s.probe_wanted)));
+    return DebugMarkingOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux, mask_depth(s));
 }

@@ -58,8 +58,6 @@ pub struct WaterBindings {
     /// The shading's mask of the pixels that need the probe lookup, with the fallback on
     /// ([`ShadeTargets::mask`]).
     pub shade_mask: Target,
-    /// Where the first shading pass found the lookup wanted ([`ShadeTargets::wanted`]).
-    pub probe_wanted: Target,
     surface_group: wgpu::BindGroup,
     shade_group: shade::ShadeGroups,
     /// Whether the inputs had scene normals (seeing hits from the water needs them).
@@ -148,13 +146,6 @@ impl WaterPass {
         let ssr = self.ssr.targets(device, &ssr_inputs, size);
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let shade_mask = Target::with_usage(device, "WaterBindings::shade_mask", size, DEPTH_FORMAT, attachment);
-        let probe_wanted = Target::with_usage(
-            device,
-            "WaterBindings::probe_wanted",
-            size,
-            shade::PROBE_WANTED_FORMAT,
-            attachment | wgpu::TextureUsages::TEXTURE_BINDING,
-        );
         let shade_group = self.shade.bind(
             device,
             &ShadeInputs {
@@ -169,7 +160,6 @@ impl WaterPass {
                 probe_color: inputs.probe.map_or(&self.no_probe, |p| p.0),
                 probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.1),
                 scene_normal: inputs.scene_normal.unwrap_or(self.ssr.no_normal()),
-                probe_wanted: &probe_wanted.view,
             },
         );
         let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
@@ -178,7 +168,6 @@ impl WaterPass {
             surface_normal,
             ssr,
             shade_mask,
-            probe_wanted,
             surface_group,
             shade_group,
             scene_normals: inputs.scene_normal.is_some(),
@@ -210,7 +199,7 @@ impl WaterPass {
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
         self.surface.record(encoder, &bindings.surface_group, &surface, timestamps.surface);
         self.ssr.record(encoder, &bindings.ssr, timestamps.ssr);
-        let shade = ShadeTargets { water: targets.depth, mask: &bindings.shade_mask.view, wanted: &bindings.probe_wanted.view };
+        let shade = ShadeTargets { water: targets.depth, mask: &bindings.shade_mask.view };
         self.shade.record(encoder, &bindings.shade_group, targets.color, shade, targets.debug, timestamps.shade);
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
-    texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
+    texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads, WaterRows,
 };
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
@@ -30,19 +30,11 @@ pub struct ShadeInputs<'a> {
     pub probe_depth: &'a wgpu::TextureView,
     /// The scene's normals turned toward the camera (float, xyz), or a zero texel.
     pub scene_normal: &'a wgpu::TextureView,
-    /// [`PROBE_WANTED_FORMAT`], of the output's size: where the first pass found the probe
-    /// lookup wanted, written there and read by the fallback's pass ([`ShadeTargets::wanted`]).
-    pub probe_wanted: &'a wgpu::TextureView,
 }
 
-/// Format of the shading's "probe lookup wanted" target (1 where it is).
-pub const PROBE_WANTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
-
-/// The shading's bind groups over one set of [`ShadeInputs`] (groups 1 and 2).
+/// The shading's bind group over one set of [`ShadeInputs`] (group 1).
 pub struct ShadeGroups {
     input: wgpu::BindGroup,
-    /// [`ShadeInputs::probe_wanted`], for the fallback's classification alone.
-    wanted: wgpu::BindGroup,
 }
 
 /// A shading pass's colour attachments, in the order of its pipelines' targets.
@@ -51,9 +43,7 @@ struct ShadeColors<'a> {
     color: &'a wgpu::TextureView,
     /// The reflection layer and trace data, if written.
     debug: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
-    /// Where the lookup is wanted, if written (the first pass with the fallback on).
-    wanted: Option<&'a wgpu::TextureView>,
-    /// The debug and "wanted" targets' clear colour; `None` loads them.
+    /// The debug targets' clear colour; `None` loads them.
     clear: Option<wgpu::Color>,
 }
 
@@ -65,9 +55,6 @@ pub struct ShadeTargets<'a> {
     /// A `Depth32Float` target of the output's size, cleared and written: with the fallback,
     /// the water pixels that need the probe lookup.
     pub mask: &'a wgpu::TextureView,
-    /// [`ShadeInputs::probe_wanted`] again, as the first pass's attachment with the fallback
-    /// on (cleared and written).
-    pub wanted: &'a wgpu::TextureView,
 }
 
 /// The group and binding of the nearest sampler that reads the scene's and the probe's depth
@@ -83,12 +70,11 @@ pub struct WaterShadePass {
     probe: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
     input_layout: wgpu::BindGroupLayout,
-    wanted_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     /// The shading without the planar fallback's lookup, wherever the surface pass drew water.
     without_probe: ShadePipelines,
-    /// With the fallback on, a second pass: the classification, then the shading with the
-    /// lookup where it is needed, over the first pass's colour.
+    /// With the fallback on: the first pass marking where the lookup is needed, and the
+    /// second pass shading those pixels with it.
     with_probe: ProbePipelines,
     /// Whether this frame's probe uniform turns the fallback on.
     probe_on: bool,
@@ -113,13 +99,11 @@ impl ShadePipelines {
 }
 
 /// The shading with the fallback on: the first pass's shading without the lookup, which also
-/// marks where it is wanted, then the fallback's pass, in the order drawn over the shading
-/// mask (`fs_probe_classify` in `water_shade.wgsl`).
+/// marks the shading mask ([`ShadeTargets::mask`]) where the lookup is wanted, then the
+/// fallback's pass over the marked pixels (`fs_main_marking` in `water_shade.wgsl`).
 struct ProbePipelines {
-    /// The shading without the lookup, also writing [`ShadeInputs::probe_wanted`].
+    /// The shading without the lookup, writing the mask's depth from the shader.
     marking: ShadePipelines,
-    /// Marks the water pixels where the lookup is needed; writes no colour.
-    classify: ShadePipelines,
     /// The shading with the lookup, on the marked pixels: it replaces the first pass's colour
     /// there.
     marked: ShadePipelines,
@@ -169,12 +153,6 @@ impl WaterShadePass {
         entries.extend(depth.layout_entry());
         let input_layout = device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("WaterShadePass::input_layout"), entries: &entries });
-        // Read only by the fallback's classification, in a group of its own: the first pass
-        // writes the texture, and binding it there would be a conflicting use.
-        let wanted_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("WaterShadePass::wanted_layout"),
-            entries: &[texture_entry(0, unfilterable, d2)],
-        });
         let pipeline_layout = |label: &str, groups: &[Option<&wgpu::BindGroupLayout>]| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some(label),
@@ -183,8 +161,6 @@ impl WaterShadePass {
             })
         };
         let layout = pipeline_layout("WaterShadePass::pipeline_layout", &[Some(&uniform_layout), Some(&input_layout)]);
-        let classify_layout =
-            pipeline_layout("WaterShadePass::classify_layout", &[Some(&uniform_layout), Some(&input_layout), Some(&wanted_layout)]);
         let module = |probe: bool| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(if probe { "WaterShadePass::shader_probe" } else { "WaterShadePass::shader" }),
@@ -194,24 +170,19 @@ impl WaterShadePass {
         let (plain, with_lookup) = (module(false), module(true));
         let main_targets = vec![opaque(output_format)];
         let debug_targets = vec![opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
-        let marking = |targets: &[Option<wgpu::ColorTargetState>]| [targets, &[opaque(PROBE_WANTED_FORMAT)]].concat();
         // Every shading entry comes as a pair, into the output and with the debug outputs
         // (`ShadePipelines`), so each pipeline here is built twice.
         type Targets = Vec<Option<wgpu::ColorTargetState>>;
-        let pipelines_over = |layout: &wgpu::PipelineLayout,
-                              name: &str,
-                              module: &wgpu::ShaderModule,
-                              (main_entry, debug_entry): (&str, &str),
-                              (main, debug): (Targets, Targets),
-                              coverage| {
+        let pipelines = |name: &str,
+                         module: &wgpu::ShaderModule,
+                         (main_entry, debug_entry): (&str, &str),
+                         (main, debug): (Targets, Targets),
+                         coverage| {
             let label = |suffix: &str| format!("WaterShadePass::{name}{suffix}");
             ShadePipelines {
-                main: fullscreen_pipeline(device, &label("_pipeline"), layout, module, main_entry, &main, coverage),
-                debug: fullscreen_pipeline(device, &label("_debug_pipeline"), layout, module, debug_entry, &debug, coverage),
+                main: fullscreen_pipeline(device, &label("_pipeline"), &layout, module, main_entry, &main, coverage),
+                debug: fullscreen_pipeline(device, &label("_debug_pipeline"), &layout, module, debug_entry, &debug, coverage),
             }
-        };
-        let pipelines = |name: &str, module: &wgpu::ShaderModule, entries: (&str, &str), targets: (Targets, Targets), coverage| {
-            pipelines_over(&layout, name, module, entries, targets, coverage)
         };
         let shading = ("fs_main", "fs_debug");
         let colour = (main_targets.clone(), debug_targets.clone());
@@ -219,21 +190,9 @@ impl WaterShadePass {
             // Shading runs only where the surface pass drew water.
             without_probe: pipelines("plain", &plain, shading, colour.clone(), Coverage::Depth),
             with_probe: ProbePipelines {
-                marking: pipelines(
-                    "marking",
-                    &plain,
-                    ("fs_main_marking", "fs_debug_marking"),
-                    (marking(&main_targets), marking(&debug_targets)),
-                    Coverage::Depth,
-                ),
-                classify: pipelines_over(
-                    &classify_layout,
-                    "probe_classify",
-                    &plain,
-                    ("fs_probe_classify", "fs_probe_classify"),
-                    (untouched(&main_targets), untouched(&debug_targets)),
-                    Coverage::Marks,
-                ),
+                // Over the mask, which it marks, so not limited to the water by a depth test:
+                // the shader discards what is not water.
+                marking: pipelines("marking", &plain, ("fs_main_marking", "fs_debug_marking"), colour.clone(), Coverage::ShaderDepth),
                 marked: pipelines("marked", &with_lookup, shading, colour, Coverage::Depth),
             },
             probe_on: false,
@@ -245,12 +204,11 @@ impl WaterShadePass {
             probe,
             uniform_group,
             input_layout,
-            wanted_layout,
             sampler: linear_sampler(device, "WaterShadePass::sampler"),
         }
     }
 
-    /// The bind groups over `inputs`: the shading's inputs, and the "wanted" texture alone.
+    /// The bind group over `inputs`.
     pub fn bind(&self, device: &wgpu::Device, inputs: &ShadeInputs<'_>) -> ShadeGroups {
         let view = wgpu::BindingResource::TextureView;
         let mut entries = vec![
@@ -272,12 +230,7 @@ impl WaterShadePass {
             layout: &self.input_layout,
             entries: &entries,
         });
-        let wanted = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("WaterShadePass::wanted_group"),
-            layout: &self.wanted_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: view(inputs.probe_wanted) }],
-        });
-        ShadeGroups { input, wanted }
+        ShadeGroups { input }
     }
 
     /// Uploads this frame's uniforms; a zeroed `probe` leaves the fallback off.
@@ -300,8 +253,9 @@ impl WaterShadePass {
 
     /// Shades the water over `color` (loaded), where `targets.water` holds water; with
     /// `debug`, also writes the reflection layer and trace data (cleared to zero first).
-    /// With the fallback on, the pixels that need its lookup are shaded again with it, in a
-    /// second pass over `targets.mask`; the timestamps span both.
+    /// With the fallback on, the first pass marks `targets.mask` where the lookup is needed
+    /// (instead of testing `targets.water`), and a second pass over the mask shades those
+    /// pixels again with it; the timestamps span both.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -327,18 +281,17 @@ impl WaterShadePass {
         let input = [&groups.input];
         if !self.probe_on {
             let draws = [&self.without_probe];
-            let colors = ShadeColors { color, debug, wanted: None, clear };
+            let colors = ShadeColors { color, debug, clear };
             self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, water, &draws, first);
             return;
         }
         let p = &self.with_probe;
-        let colors = ShadeColors { color, debug, wanted: Some(targets.wanted), clear };
-        self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, water, &[&p.marking], first);
-        let mask = depth_attachment(targets.mask, true);
-        let groups = [&groups.input, &groups.wanted];
-        let draws = [&p.classify, &p.marked];
-        let colors = ShadeColors { color, debug, wanted: None, clear: None };
-        self.shade_pass(encoder, "WaterShadePass::fallback_pass", &groups, colors, mask, &draws, second);
+        let colors = ShadeColors { color, debug, clear };
+        let marking = depth_attachment(targets.mask, true);
+        self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, marking, &[&p.marking], first);
+        let colors = ShadeColors { color, debug, clear: None };
+        let marked = read_only_depth_attachment(targets.mask);
+        self.shade_pass(encoder, "WaterShadePass::fallback_pass", &input, colors, marked, &[&p.marked], second);
     }
 
     /// One render pass drawing `draws` in turn over `colors`, with `groups` bound from group 1
@@ -359,9 +312,6 @@ impl WaterShadePass {
         if let Some((reflection, aux)) = colors.debug {
             attachments.push(color_attachment(reflection, colors.clear));
             attachments.push(color_attachment(aux, colors.clear));
-        }
-        if let Some(wanted) = colors.wanted {
-            attachments.push(color_attachment(wanted, colors.clear));
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
