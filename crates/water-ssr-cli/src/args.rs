@@ -73,9 +73,8 @@ pub struct SsrArgs {
     pub tuning: SsrTuningArgs,
 }
 
-/// Which tracer runs, at which resolution, with which fallback: what `compare`'s and
-/// `bench`'s own `--method` lists choose for each of their runs, so they take only
-/// [`SsrTuningArgs`].
+/// Which tracer runs, at which resolution, with which fallback: what `compare`'s own
+/// `--method` list chooses for each of its runs, so it takes only [`SsrTuningArgs`].
 #[derive(Args, Debug, Clone, Default)]
 pub struct SsrChoiceArgs {
     /// Tracing method: linear (the seed's view-space march), dda (screen-space DDA) or hiz

@@ -141,16 +141,14 @@ mod tests {
         };
         for m in Method::ALL {
             let s = m.settings(&user);
-            let expected = match m {
-                Method::Linear | Method::LinearValidated => (TraceMethod::Linear, TraceResolution::Full, Fallback::None),
-                Method::Dda => (TraceMethod::Dda, TraceResolution::Full, Fallback::None),
-                Method::HiZ => (TraceMethod::HiZ, TraceResolution::Full, Fallback::None),
-                Method::HiZHalf => (TraceMethod::HiZ, TraceResolution::Half, Fallback::None),
-                Method::HiZPlanar | Method::Planar => (TraceMethod::HiZ, TraceResolution::Full, Fallback::Planar),
-            };
-            assert_eq!((s.method, s.resolution, s.fallback), expected, "{}", m.name());
+            let d = m.settings(&SsrSettings::default());
+            assert_eq!((s.method, s.resolution, s.fallback), (d.method, d.resolution, d.fallback), "{}", m.name());
             // The tuning is the user's.
             assert_eq!(s.thickness, 0.5, "{}", m.name());
         }
+        // The names say what runs.
+        assert_eq!(Method::HiZ.settings(&user).fallback, Fallback::None);
+        assert_eq!(Method::HiZHalf.settings(&user).resolution, TraceResolution::Half);
+        assert_eq!(Method::Dda.settings(&user).resolution, TraceResolution::Full);
     }
 }

@@ -153,14 +153,11 @@ impl WaterShadePass {
         entries.extend(depth.layout_entry());
         let input_layout = device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("WaterShadePass::input_layout"), entries: &entries });
-        let pipeline_layout = |label: &str, groups: &[Option<&wgpu::BindGroupLayout>]| {
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(label),
-                bind_group_layouts: groups,
-                immediate_size: 0,
-            })
-        };
-        let layout = pipeline_layout("WaterShadePass::pipeline_layout", &[Some(&uniform_layout), Some(&input_layout)]);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("WaterShadePass::pipeline_layout"),
+            bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
+            immediate_size: 0,
+        });
         let module = |probe: bool| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(if probe { "WaterShadePass::shader_probe" } else { "WaterShadePass::shader" }),
@@ -278,33 +275,31 @@ impl WaterShadePass {
         };
         let clear = Some(wgpu::Color::TRANSPARENT);
         let water = read_only_depth_attachment(targets.water);
-        let input = [&groups.input];
+        let input = &groups.input;
         if !self.probe_on {
-            let draws = [&self.without_probe];
             let colors = ShadeColors { color, debug, clear };
-            self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, water, &draws, first);
+            self.shade_pass(encoder, "WaterShadePass::pass", input, colors, water, &self.without_probe, first);
             return;
         }
         let p = &self.with_probe;
         let colors = ShadeColors { color, debug, clear };
         let marking = depth_attachment(targets.mask, true);
-        self.shade_pass(encoder, "WaterShadePass::pass", &input, colors, marking, &[&p.marking], first);
+        self.shade_pass(encoder, "WaterShadePass::pass", input, colors, marking, &p.marking, first);
         let colors = ShadeColors { color, debug, clear: None };
         let marked = read_only_depth_attachment(targets.mask);
-        self.shade_pass(encoder, "WaterShadePass::fallback_pass", &input, colors, marked, &[&p.marked], second);
+        self.shade_pass(encoder, "WaterShadePass::fallback_pass", input, colors, marked, &p.marked, second);
     }
 
-    /// One render pass drawing `draws` in turn over `colors`, with `groups` bound from group 1
-    /// on.
+    /// One render pass drawing `pipelines` over `colors`, with `input` bound as group 1.
     #[allow(clippy::too_many_arguments)]
     fn shade_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         label: &str,
-        groups: &[&wgpu::BindGroup],
+        input: &wgpu::BindGroup,
         colors: ShadeColors<'_>,
         depth: Option<wgpu::RenderPassDepthStencilAttachment<'_>>,
-        draws: &[&ShadePipelines],
+        pipelines: &ShadePipelines,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let debug = colors.debug.is_some();
@@ -324,12 +319,8 @@ impl WaterShadePass {
         // Over the frame's size, not the texture's: the output may be a view of part of one.
         self.rows.scissor(&mut pass);
         pass.set_bind_group(0, &self.uniform_group, &[]);
-        for (index, group) in groups.iter().enumerate() {
-            pass.set_bind_group(index as u32 + 1, *group, &[]);
-        }
-        for pipelines in draws {
-            pass.set_pipeline(pipelines.get(debug));
-            pass.draw(0..3, 0..1);
-        }
+        pass.set_bind_group(1, input, &[]);
+        pass.set_pipeline(pipelines.get(debug));
+        pass.draw(0..3, 0..1);
     }
 }
