@@ -134,9 +134,10 @@ fn compare_on_calm_and_top_down() {
     // From above, the hull's outside is hidden from the camera: the planar fallback fills
     // those misses (the rims of the heat map). Judged at the size, 640x360, where the
     // hull's side owns pixels, beside Hi-Z alone. Measured: Hi-Z alone misses 14.9% with 0.2%
-    // false; with the fallback 3.9% and 0.19%, 180 of 239 unavoidable misses filled, none made
-    // wrong (docs/method.md). The probe is cut at the lowest the water reaches: cut at the
-    // plane, two contact pixels were placed 0.2 m off and the false hits were 0.32%.
+    // false; with the fallback 1.8% and 0.19%, 213 of 239 unavoidable misses filled, none made
+    // wrong (docs/method.md; 180 before the probe's faces seen from behind were its own). The
+    // probe is cut at the lowest the water reaches: cut at the plane, two contact pixels were
+    // placed 0.2 m off and the false hits were 0.32%.
     let large = dir.join("top-down-640.json");
     let args = ["--suite", "top-down", "--method", "hiz,hiz+planar", "--width", "640", "--height", "360", "--json"];
     let out = compare(&[&args[..], &[large.to_str().unwrap()]].concat());
@@ -155,7 +156,7 @@ fn compare_on_calm_and_top_down() {
     assert!(false_filled <= false_alone + pixel, "top-down with the planar fallback: false hits {false_filled:.4}, hiz {false_alone:.4}");
     let effect = &filled["fallback"];
     let (unavoidable, fills, wrong) = (number(effect, "unavoidable_misses"), number(effect, "filled"), number(effect, "made_wrong"));
-    assert!(unavoidable > 50.0 && fills >= 0.75 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");
+    assert!(unavoidable > 50.0 && fills >= 0.85 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");
     assert!(wrong <= 0.05 * fills, "top-down: {wrong} pixels made wrong for {fills} filled");
     assert!(row("top-down", "hiz").get("fallback").is_none(), "no fallback figures without a fallback");
     // Hi-Z's fetches against the seed's march, at the seed's defaults.

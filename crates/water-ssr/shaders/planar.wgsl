@@ -11,8 +11,14 @@
 // peers do instead (wgpu's `water` example, three.js `Water`): this pixel shifted by the
 // wave normal, right only for flat water.
 //
-// The including module declares `probe` (uniform), `probe_color` (filterable) and
-// `probe_depth` (depth) and a filtering `linear_sampler`. Needs common.wgsl.
+// The probe's depth holds the boat's edges as well as its faces (planar_probe.wgsl): a face
+// seen edge-on owns no texel, its edges do. The lookup marches against that depth, and a
+// crossing found on an edge in front of the face shown there answers nothing: the texel's
+// colour is the face's, not the edge's (`probe_edge_in_front`).
+//
+// The including module declares `probe` (uniform), `probe_color` (filterable),
+// `probe_depth` (depth), `probe_surface` (the faces' depth alone, unfilterable float) and a
+// filtering `linear_sampler`. Needs common.wgsl.
 
 struct Probe {
     // World to the probe's clip space (the camera's view, the widened projection).
@@ -44,6 +50,8 @@ const PROBE_CROSSING_GAP: f32 = 0.1;
 struct ProbeHit {
     color: vec4<f32>,
     distance: f32,
+    // Where in the probe it was found.
+    uv: vec2<f32>,
 };
 
 fn probe_on() -> bool {
@@ -74,6 +82,61 @@ fn probe_texel(uv: vec2<f32>) -> vec2<i32> {
 fn probe_stored_depth(uv: vec2<f32>) -> f32 {
     let d = load_depth(probe_depth, probe_texel(uv));
     return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
+}
+
+// The NDC depth of the face drawn at `uv` (1 where none is).
+fn probe_face_depth(uv: vec2<f32>) -> f32 {
+    return textureLoad(probe_surface, probe_texel(uv), 0).x;
+}
+
+// Whether the probe's depth at `uv` is an edge in front of the face shown there (or of
+// nothing) by more than PROBE_CROSSING_GAP: a crossing there is one of a surface the probe's
+// colour does not hold.
+fn probe_edge_in_front(uv: vec2<f32>) -> bool {
+    let face = probe_face_depth(uv);
+    let shown = select(probe.params.w / (face + probe.params.z), 1e30, face >= 1.0);
+    return shown - probe_stored_depth(uv) > PROBE_CROSSING_GAP;
+}
+
+// The world point (unmirrored) of the face drawn at probe texel `t`; w = 0 where none is.
+fn probe_face_point(t: vec2<i32>) -> vec4<f32> {
+    let size = vec2<i32>(textureDimensions(probe_surface));
+    let at = clamp(t, vec2<i32>(0), size - 1);
+    let d = textureLoad(probe_surface, at, 0).x;
+    let uv = (vec2<f32>(at) + 0.5) / vec2<f32>(size);
+    let w = probe.inv_view_proj * vec4<f32>(ndc_from_uv(uv), min(d, 1.0), 1.0);
+    return vec4<f32>(w.xyz / w.w * vec3<f32>(1.0, -1.0, 1.0), select(1.0, 0.0, d >= 1.0));
+}
+
+// The step from `c` to whichever of its neighbours `before` and `after` (on one axis, w = 0
+// where none) lies nearer it: across a depth step the nearer one is on the same surface.
+fn probe_face_step(c: vec4<f32>, before: vec4<f32>, after: vec4<f32>) -> vec3<f32> {
+    let d_before = select(1e30, distance(before.xyz, c.xyz), before.w > 0.5);
+    let d_after = select(1e30, distance(after.xyz, c.xyz), after.w > 0.5);
+    return select(c.xyz - before.xyz, after.xyz - c.xyz, d_after < d_before);
+}
+
+// The normal (either way round, not normalised) of the surface the probe shows at `uv`, from
+// the faces drawn in the neighbouring texels. Measured against the triangle's own normal
+// stored by the probe pass: that one added a false hit on `choppy`, where the texel's
+// triangle is not the one the ray meets; the surface across the neighbours is.
+fn probe_face_normal(uv: vec2<f32>) -> vec3<f32> {
+    let t = probe_texel(uv);
+    let c = probe_face_point(t);
+    let dx = probe_face_step(c, probe_face_point(t - vec2<i32>(1, 0)), probe_face_point(t + vec2<i32>(1, 0)));
+    let dy = probe_face_step(c, probe_face_point(t - vec2<i32>(0, 1)), probe_face_point(t + vec2<i32>(0, 1)));
+    return cross(dx, dy);
+}
+
+// Whether the face the probe found at `uv`, at world point `x` on the reflected ray `r`, is
+// seen by the camera at `eye` from its other side than the ray's: then the camera cannot see
+// that face at `x`, whatever it shows within a depth buffer's precision of it (from above,
+// the hull's outer side just under the gunwale, behind the wall's 8 cm: measured on
+// `top-down`, 35 such pixels within 4 cm of the true hit that the probe had been refused).
+// The reference classifies a hit seen from behind as hidden by the same test.
+fn probe_face_seen_from_behind(uv: vec2<f32>, x: vec3<f32>, r: vec3<f32>, eye: vec3<f32>) -> bool {
+    let n = probe_face_normal(uv);
+    return dot(n, eye - x) * dot(n, -r) < 0.0;
 }
 
 // Whether `uv` lies in the probe's region, the only texels this frame drew.
@@ -130,7 +193,7 @@ const PROBE_BISECTING: u32 = 2u;
 // water pixel its fetches, wanted or not (measured at 1280x720: the water shading pass with
 // the fallback 92 ms before, 68-75 ms after, 28-31 ms without the fallback).
 fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
-    var out = ProbeHit(vec4<f32>(0.0), 0.0);
+    var out = ProbeHit(vec4<f32>(0.0), 0.0, vec2<f32>(0.0));
     let m = vec3<f32>(1.0, -1.0, 1.0);
     let o = p * m;
     let d = r * m;
@@ -145,6 +208,8 @@ fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
     var behind = span.x;
     var behind_gap = 0.0;
     var behind_uv = vec2<f32>(0.0);
+    // Where the march met the surface, before the bisection.
+    var met_uv = vec2<f32>(0.0);
     var state = select(PROBE_DONE, PROBE_MARCHING, wanted && span.x < span.y);
     var step = 0u;
     var halvings = 0u;
@@ -163,6 +228,7 @@ fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
                 behind = t;
                 behind_gap = gap;
                 behind_uv = s.xy;
+                met_uv = s.xy;
                 state = select(PROBE_DONE, PROBE_BISECTING, PROBE_BISECTIONS > 0u);
             } else {
                 before = t;
@@ -183,11 +249,14 @@ fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
     }
     // A true crossing converges onto the surface; a ray that passed behind an edge converges
     // onto the depth step there and stays far behind it.
-    if !crossed || behind_gap > PROBE_CROSSING_GAP {
+    // Where the march met an edge, or the bisection ended on one, the ray met an outline
+    // whose face the probe does not hold.
+    if !crossed || behind_gap > PROBE_CROSSING_GAP || probe_edge_in_front(met_uv) || probe_edge_in_front(behind_uv) {
         return out;
     }
     out.color = probe_sample(behind_uv);
     out.distance = behind;
+    out.uv = behind_uv;
     return out;
 }
 
@@ -195,13 +264,14 @@ fn probe_along_ray(p: vec3<f32>, r: vec3<f32>, wanted: bool) -> ProbeHit {
 // normal (three.js `Water`'s distortion with its example's scale, 3.7); the distance is to
 // the probe surface found there.
 fn probe_offset(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>) -> ProbeHit {
-    var out = ProbeHit(vec4<f32>(0.0), 0.0);
+    var out = ProbeHit(vec4<f32>(0.0), 0.0, vec2<f32>(0.0));
     let s = probe_project(p);
     let uv = s.xy + n.xz * (0.001 + 1.0 / distance(p, eye)) * 3.7;
     if !probe_in_region(uv) {
         return out;
     }
-    let depth = load_depth(probe_depth, probe_texel(uv));
+    // The faces' depth: the edges' lie on the outline, where the colour has no coverage.
+    let depth = probe_face_depth(uv);
     if depth >= 1.0 {
         return out;
     }

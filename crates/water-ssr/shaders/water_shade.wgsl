@@ -30,6 +30,8 @@
 @group(1) @binding(9) var probe_depth: depth_texture;
 // The scene's normals turned toward the camera; a 1x1 zero stand-in without them.
 @group(1) @binding(10) var scene_normal: texture_2d<f32>;
+// The probe's faces' NDC depth (r; 1 = none), without its edges; a 1x1 stand-in when off.
+@group(1) @binding(12) var probe_surface: texture_2d<f32>;
 
 // Water this close to the probe's plane (y = 0, planar.wgsl's mirror), in metres, with a
 // normal this close to straight up, is flat: the planar probe is its exact mirror image.
@@ -168,8 +170,17 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
             out.reflection = vec4<f32>(0.0);
         }
         var p = probe_reflection(world, n, r, camera.eye.xyz, out.reflection.a < 1.0, flat);
-        // With the trace on (`water.hits.w`), what it could see is its own to answer.
-        let doubtful = p.color.a < PROBE_FULL_COVERAGE || trace_could_see(world + r * p.distance, r);
+        // With the trace on (`water.hits.w`), what it could see is its own to answer, unless
+        // the probe's face is one the camera sees from behind. That test is a loop run once
+        // or not at all, not an `if`: llvmpipe runs an `if`'s code for every pixel of a
+        // block, and few pixels reach it (a probe answer wholly covered on a point the camera
+        // sees).
+        let found = world + r * p.distance;
+        var doubtful = p.color.a < PROBE_FULL_COVERAGE;
+        let screens = select(0, 1, !doubtful && trace_could_see(found, r));
+        for (var k = 0; k < screens; k++) {
+            doubtful = !probe_face_seen_from_behind(p.uv, found, r, camera.eye.xyz);
+        }
         if !flat && water.hits.w > 0.5 && doubtful {
             p.color = vec4<f32>(0.0);
         }

@@ -6,8 +6,8 @@ use crate::camera::Camera;
 use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
 use crate::passes::{
-    BoatPass, PlanarProbePass, ProbeFrame, ProbeTargets, SceneTriangles, SkyPass, SsrTimestamps, WaterBindings, WaterFrame, WaterInputs,
-    WaterPass, WaterTargets, WaterTimestamps,
+    BoatPass, PlanarProbePass, ProbeFrame, ProbeTargets, ProbeViews, SceneTriangles, SkyPass, SsrTimestamps, WaterBindings, WaterFrame,
+    WaterInputs, WaterPass, WaterTargets, WaterTimestamps,
 };
 use crate::scene::{MeshView, Scene};
 use crate::settings::{Fallback, SkySettings, SsrSettings, SunSettings, WaterSettings};
@@ -376,7 +376,7 @@ fn bind_water(
             clip_depth: Some(&targets.clip_depth.view),
             environment: sky.cube_view(),
             triangles: boat.triangles().map(|buffers| SceneTriangles { ids: &targets.scene_triangle.view, buffers }),
-            probe: Some((&probe.color.view, &probe.depth.view)),
+            probe: Some(ProbeViews { color: &probe.color.view, depth: &probe.depth.view, surface: &probe.surface.view }),
         },
     )
 }

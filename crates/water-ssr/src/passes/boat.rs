@@ -167,7 +167,30 @@ pub struct BoatPass {
     clip_pipeline: wgpu::RenderPipeline,
     mesh: Option<GpuMesh>,
     clip: Option<GpuMesh>,
+    /// The boat mesh's [`Mesh::sharp_edges`], for the planar probe.
+    edges: Option<EdgeBuffer>,
     textures: BoatTextures,
+}
+
+/// An index buffer of a line list over the boat mesh's vertices.
+struct EdgeBuffer {
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+impl EdgeBuffer {
+    /// [`Mesh::sharp_edges`] of `mesh`; `None` for a mesh without any.
+    fn new(device: &wgpu::Device, mesh: &Mesh) -> Option<Self> {
+        let edges = mesh.sharp_edges();
+        (!edges.is_empty()).then(|| Self {
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("BoatPass::edges"),
+                contents: bytemuck::cast_slice(&edges),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            count: edges.len() as u32,
+        })
+    }
 }
 
 /// The boat mesh's extra usage: the trace's storage buffers, where the device has them.
@@ -268,6 +291,7 @@ impl BoatPass {
             clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
             mesh: GpuMesh::new(device, mesh, "BoatPass::mesh", storage_usage(capabilities)),
             clip: GpuMesh::new(device, clip, "BoatPass::clip", wgpu::BufferUsages::empty()),
+            edges: EdgeBuffer::new(device, mesh),
             textures: BoatTextures::new(device, queue, &texture_layout, &mesh.textures),
             camera,
             light,
@@ -303,6 +327,16 @@ impl BoatPass {
     pub(crate) fn draw_textured(&self, pass: &mut wgpu::RenderPass<'_>) {
         if let Some(mesh) = &self.mesh {
             mesh.draw_textured(pass, &self.textures);
+        }
+    }
+
+    /// Draws the boat's sharp edges ([`Mesh::sharp_edges`]) into `pass`, whose pipeline (a
+    /// line list over [`Self::vertex_layout`]) and group 0 the caller has set.
+    pub(crate) fn draw_edges(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if let (Some(mesh), Some(edges)) = (&self.mesh, &self.edges) {
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(edges.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..edges.count, 0, 0..1);
         }
     }
 

@@ -12,7 +12,7 @@ pub use boat::BoatPass;
 pub use planar::{PlanarProbePass, ProbeFrame, ProbeTargets};
 pub use sky::SkyPass;
 pub use ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TriangleBuffers, PLACEMENT_BYTES};
-pub use water::{WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
+pub use water::{ProbeViews, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
 
 pub(crate) fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {

@@ -6,7 +6,7 @@
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::{color_attachment, depth_attachment, depth_state, fullscreen_pipeline, opaque, uniform_buffer, BoatPass, Coverage};
+use super::{color_attachment, depth_attachment, depth_state, fullscreen_pipeline, opaque, uniform_buffer, untouched, BoatPass, Coverage};
 use crate::camera::Camera;
 use crate::settings::{Fallback, PlanarSettings, ProbeLookup, SsrSettings};
 use crate::targets::{Target, DEPTH_FORMAT, SCENE_COLOR_FORMAT};
@@ -15,16 +15,25 @@ use crate::uniforms::{BoatUniform, CameraUniform, LightUniform, ProbeUniform};
 /// The mean water plane the probe mirrors about (the waves' rest level).
 pub const PROBE_PLANE: f32 = 0.0;
 
-/// The probe's targets: premultiplied colour (alpha = coverage, cleared to transparent) and
-/// depth. With the fallback on only the frame's [`ProbeRegion`] is cleared and drawn; the
-/// texels outside it hold older frames.
+/// The format of [`ProbeTargets::surface`].
+pub const PROBE_SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+
+/// The probe's targets: premultiplied colour (alpha = coverage, cleared to transparent), the
+/// depth of the boat's edges and faces together, and the depth of its faces alone. With the
+/// fallback on only the frame's [`ProbeRegion`] is cleared and drawn; the texels outside it
+/// hold older frames.
 pub struct ProbeTargets {
     /// Width and height in pixels.
     pub size: (u32, u32),
     /// [`SCENE_COLOR_FORMAT`], cleared to transparent black.
     pub color: Target,
-    /// [`DEPTH_FORMAT`], cleared to far.
+    /// [`DEPTH_FORMAT`], cleared to far: the nearest of the faces that cover each texel's
+    /// centre and the edges that cross the texel, which the ray lookup marches against.
     pub depth: Target,
+    /// [`PROBE_SURFACE_FORMAT`], cleared to 1 (far): the NDC depth of the face drawn at the
+    /// texel (the colour's), for the offset lookup, for telling a crossing of the surface
+    /// shown from one of an edge in front of it, and for the surface's normal.
+    pub surface: Target,
 }
 
 impl ProbeTargets {
@@ -36,6 +45,7 @@ impl ProbeTargets {
             size,
             color: Target::new(device, "ProbeTargets::color", size, SCENE_COLOR_FORMAT),
             depth: Target::new(device, "ProbeTargets::depth", size, DEPTH_FORMAT),
+            surface: Target::new(device, "ProbeTargets::surface", size, PROBE_SURFACE_FORMAT),
         }
     }
 }
@@ -94,6 +104,8 @@ pub struct PlanarProbePass {
     boat: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     pipeline: wgpu::RenderPipeline,
+    /// The boat's sharp edges as lines, into the depth alone (`fs_probe_edges`).
+    edge_pipeline: wgpu::RenderPipeline,
     /// Clears [`Self::region`] (`planar_probe_clear.wgsl`).
     clear_pipeline: wgpu::RenderPipeline,
     /// The texels this frame draws ([`Self::prepare`]).
@@ -166,28 +178,14 @@ impl PlanarProbePass {
             label: Some("PlanarProbePass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::planar_probe_module().into()),
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("PlanarProbePass::pipeline"),
-            layout: Some(boat.pipeline_layout()),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(BoatPass::vertex_layout())],
-            },
-            // The mirror flips the winding; the open hull is drawn from both sides anyway.
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_probe"),
-                compilation_options: Default::default(),
-                targets: &[opaque(SCENE_COLOR_FORMAT)],
-            }),
-            multiview_mask: None,
-            cache: None,
+        let pipeline = probe_pipeline(device, "PlanarProbePass::pipeline", boat.pipeline_layout(), &module, ProbeDraw::Faces);
+        // The edges read no texture: group 0 alone.
+        let edge_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("PlanarProbePass::edge_layout"),
+            bind_group_layouts: &[Some(boat.uniform_layout())],
+            immediate_size: 0,
         });
+        let edge_pipeline = probe_pipeline(device, "PlanarProbePass::edge_pipeline", &edge_layout, &module, ProbeDraw::Edges);
         let clear_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("PlanarProbePass::clear_shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::planar_probe_clear_module().into()),
@@ -203,10 +201,10 @@ impl PlanarProbePass {
             &clear_layout,
             &clear_module,
             "fs_clear",
-            &[opaque(SCENE_COLOR_FORMAT)],
+            &[opaque(SCENE_COLOR_FORMAT), opaque(PROBE_SURFACE_FORMAT)],
             Coverage::Clears,
         );
-        Self { camera, light, boat: boat_uniform, bind_group, pipeline, clear_pipeline, region: ProbeRegion::whole((1, 1)) }
+        Self { camera, light, boat: boat_uniform, bind_group, pipeline, edge_pipeline, clear_pipeline, region: ProbeRegion::whole((1, 1)) }
     }
 
     /// The UV rectangle of the probe that the last [`Self::prepare`] drew ([`ProbeRegion::uv`]).
@@ -258,8 +256,9 @@ impl PlanarProbePass {
     }
 
     /// Clears `targets` and, when `on`, draws the mirrored boat into them: then only the
-    /// region of the last [`Self::prepare`] is cleared (by a scissored draw) and drawn.
-    /// Recorded every frame so that the pass is timed even when off (then it only clears).
+    /// region of the last [`Self::prepare`] is cleared (by a scissored draw) and drawn, its
+    /// faces and then its sharp edges. Recorded every frame so that the pass is timed even
+    /// when off (then it only clears).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -271,7 +270,10 @@ impl PlanarProbePass {
         let clear = (!on).then_some(wgpu::Color::TRANSPARENT);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("PlanarProbePass::pass"),
-            color_attachments: &[color_attachment(&targets.color.view, clear)],
+            color_attachments: &[
+                color_attachment(&targets.color.view, clear),
+                color_attachment(&targets.surface.view, (!on).then_some(wgpu::Color::WHITE)),
+            ],
             depth_stencil_attachment: depth_attachment(&targets.depth.view, !on),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
@@ -287,8 +289,54 @@ impl PlanarProbePass {
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             boat.draw_textured(&mut pass);
+            // After every face, so that the depth test keeps an edge only where it lies in
+            // front of the face drawn there.
+            pass.set_pipeline(&self.edge_pipeline);
+            boat.draw_edges(&mut pass);
         }
     }
+}
+
+/// What a probe pipeline draws of the boat.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ProbeDraw {
+    /// Its triangles, lit, with their depth also written to [`ProbeTargets::surface`]
+    /// (`fs_probe`).
+    Faces,
+    /// Its sharp edges as lines, into the depth alone (`fs_probe_edges`): a line owns every
+    /// texel it crosses, where a face owns only those whose centre it covers.
+    Edges,
+}
+
+fn probe_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    draw: ProbeDraw,
+) -> wgpu::RenderPipeline {
+    let faces = [opaque(SCENE_COLOR_FORMAT), opaque(PROBE_SURFACE_FORMAT)];
+    let (topology, fs, targets): (_, _, &[_]) = match draw {
+        ProbeDraw::Faces => (wgpu::PrimitiveTopology::TriangleList, "fs_probe", &faces),
+        ProbeDraw::Edges => (wgpu::PrimitiveTopology::LineList, "fs_probe_edges", &untouched(&faces)),
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(BoatPass::vertex_layout())],
+        },
+        // The mirror flips the winding; the open hull is drawn from both sides anyway.
+        primitive: wgpu::PrimitiveState { topology, cull_mode: None, ..Default::default() },
+        depth_stencil: Some(depth_state(wgpu::CompareFunction::Less, true)),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState { module, entry_point: Some(fs), compilation_options: Default::default(), targets }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// The camera's projection with the frustum widened past each edge: NDC x and y scaled by

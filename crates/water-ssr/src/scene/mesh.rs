@@ -56,6 +56,11 @@ pub struct Mesh {
     pub parts: Vec<MeshPart>,
 }
 
+/// The angle between two faces' normals beyond which their shared edge is sharp
+/// ([`Mesh::sharp_edges`]), degrees. A smooth surface's facets meet at a few degrees (the
+/// built-in hull's at under 10); a box's at 90.
+pub const SHARP_EDGE_DEGREES: f32 = 30.0;
+
 /// [`Mesh::triangle_neighbours`] across an open edge: the surface ends there.
 pub const NO_NEIGHBOUR: u32 = u32::MAX;
 /// [`Mesh::triangle_neighbours`] across an edge shared by more than two triangles.
@@ -93,6 +98,48 @@ impl Mesh {
             }
         }
         out
+    }
+
+    /// The mesh's sharp edges once each, as pairs of vertex indices for a line list: where
+    /// the surface ends, where more than two faces meet, and where two faces meet at more
+    /// than [`SHARP_EDGE_DEGREES`] (whichever way each is wound). Vertices are welded by
+    /// position as in [`Self::triangle_neighbours`], so an edge split at a seam counts once;
+    /// indices past the vertices and edges of zero length are left out. Only there can a face
+    /// seen edge-on end without a neighbour that goes on covering the texels behind it: the
+    /// planar probe draws these edges so that such a face still marks the texels it crosses
+    /// (`docs/method.md`, "The planar fallback").
+    pub fn sharp_edges(&self) -> Vec<u32> {
+        use std::collections::HashMap;
+        let key = |i: u32| self.vertices.get(i as usize).map(|v| v.position.map(|c| (c * 1e5).round() as i64));
+        let at = |i: u32| Vec3::from(self.vertices[i as usize].position);
+        // Per welded edge: one pair of its vertex indices and the normals of its faces.
+        let mut edges: HashMap<_, ([u32; 2], Vec<Vec3>)> = HashMap::new();
+        let mut order = Vec::new();
+        for tri in self.indices.chunks_exact(3) {
+            let keys = [key(tri[0]), key(tri[1]), key(tri[2])];
+            if keys.iter().any(Option::is_none) {
+                continue;
+            }
+            let normal = (at(tri[1]) - at(tri[0])).cross(at(tri[2]) - at(tri[0])).normalize_or_zero();
+            for k in 0..3 {
+                let (ka, kb) = (keys[k], keys[(k + 1) % 3]);
+                if ka == kb {
+                    continue;
+                }
+                let id = if ka < kb { (ka, kb) } else { (kb, ka) };
+                let entry = edges.entry(id).or_insert_with(|| {
+                    order.push(id);
+                    ([tri[k], tri[(k + 1) % 3]], Vec::new())
+                });
+                entry.1.push(normal);
+            }
+        }
+        let smooth_cos = SHARP_EDGE_DEGREES.to_radians().cos();
+        let sharp = |normals: &[Vec3]| match normals {
+            [a, b] => a.dot(*b).abs() < smooth_cos,
+            _ => true,
+        };
+        order.iter().filter_map(|id| edges.get(id)).filter(|(_, normals)| sharp(normals)).flat_map(|(ends, _)| *ends).collect()
     }
 
     /// Number of triangles.
@@ -203,6 +250,50 @@ mod tests {
 
     use super::*;
     use crate::scene::texture::TextureImage;
+
+    #[test]
+    fn sharp_edges_are_the_outline_folds_and_branches_listed_once() {
+        let at = |m: &Mesh, i: u32| Vec3::from(m.vertices[i as usize].position);
+        let sorted_ends = |m: &Mesh| {
+            let mut ends: Vec<[[i32; 3]; 2]> = m
+                .sharp_edges()
+                .chunks_exact(2)
+                .map(|e| {
+                    let mut pair = [at(m, e[0]), at(m, e[1])].map(|p| p.to_array().map(|c| (c * 10.0).round() as i32));
+                    pair.sort();
+                    pair
+                })
+                .collect();
+            ends.sort();
+            ends
+        };
+        // A flat quad of two triangles through copies of its vertices: its four sides, not
+        // the diagonal, and each once.
+        let mut quad = Mesh::default();
+        let (a, b, c, d) = (Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y);
+        quad.quad(a, b, c, d, [1.0; 3]);
+        let ends = sorted_ends(&quad);
+        assert_eq!(ends.len(), 4, "{ends:?}");
+        assert!(!ends.contains(&[[0, 0, 0], [10, 10, 0]]), "the flat diagonal is not sharp: {ends:?}");
+        // A cube: its 12 edges, not the face diagonals.
+        let mut cube = Mesh::default();
+        cube.cuboid(Vec3::ZERO, Vec3::ONE, [1.0; 3]);
+        assert_eq!(sorted_ends(&cube).len(), 12);
+        // The quad folded along the diagonal (d turned about it) by 20 degrees stays smooth
+        // there; by 40 it is sharp.
+        for (degrees, sharp) in [(20.0f32, false), (40.0, true)] {
+            let foot = Vec3::new(0.5, 0.5, 0.0);
+            let (sin, cos) = degrees.to_radians().sin_cos();
+            let fold = foot + (d - foot) * cos + Vec3::Z * (d - foot).length() * sin;
+            let mut folded = Mesh::default();
+            folded.triangle(a, b, c, [1.0; 3]);
+            folded.triangle(a, c, fold, [1.0; 3]);
+            assert_eq!(sorted_ends(&folded).len(), if sharp { 5 } else { 4 }, "folded by {degrees} degrees");
+        }
+        // Indices past the vertices and degenerate edges are left out.
+        let broken = Mesh { indices: vec![0, 0, 99], ..quad.clone() };
+        assert!(broken.sharp_edges().is_empty());
+    }
 
     #[test]
     fn neighbours_join_split_vertices_and_mark_open_and_shared_edges() {

@@ -39,10 +39,21 @@ pub struct WaterInputs<'a> {
     /// The scene's triangles and which one each pixel shows, for the trace's exact hit test;
     /// `None` keeps the thickness test alone.
     pub triangles: Option<SceneTriangles<'a>>,
-    /// A planar reflection probe to fall back on where SSR has no answer: premultiplied
-    /// colour (filterable float, alpha = coverage) and `Depth32Float` depth, read as
+    /// A planar reflection probe to fall back on where SSR has no answer, read as
     /// [`WaterFrame::probe`] says (`docs/method.md`, "The planar fallback"); `None`: none.
-    pub probe: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
+    pub probe: Option<ProbeViews<'a>>,
+}
+
+/// The planar probe's targets as the water shading reads them
+/// ([`crate::passes::ProbeTargets`]).
+#[derive(Clone, Copy)]
+pub struct ProbeViews<'a> {
+    /// Premultiplied colour, filterable float, alpha = coverage.
+    pub color: &'a wgpu::TextureView,
+    /// `Depth32Float`: faces and edges together.
+    pub depth: &'a wgpu::TextureView,
+    /// [`crate::passes::planar::PROBE_SURFACE_FORMAT`]: the faces' depth alone.
+    pub surface: &'a wgpu::TextureView,
 }
 
 /// Everything the water pass keeps per set of [`WaterInputs`]: its intermediate targets
@@ -117,6 +128,7 @@ pub struct WaterPass {
     shade: WaterShadePass,
     no_clip: wgpu::TextureView,
     no_probe: wgpu::TextureView,
+    no_probe_surface: wgpu::TextureView,
 }
 
 impl WaterPass {
@@ -128,6 +140,12 @@ impl WaterPass {
             shade: WaterShadePass::new(device, output_format),
             no_clip: far_depth_texel(device, queue),
             no_probe: super::texel_view(device, "WaterPass::no_probe", crate::targets::SCENE_COLOR_FORMAT, wgpu::TextureUsages::empty()),
+            no_probe_surface: super::texel_view(
+                device,
+                "WaterPass::no_probe_surface",
+                super::planar::PROBE_SURFACE_FORMAT,
+                wgpu::TextureUsages::empty(),
+            ),
         }
     }
 
@@ -156,9 +174,11 @@ impl WaterPass {
                 scene_color: inputs.scene_color,
                 scene_depth: inputs.scene_depth,
                 environment: inputs.environment,
-                // Without a probe: a transparent texel and the far-plane depth ("nothing").
-                probe_color: inputs.probe.map_or(&self.no_probe, |p| p.0),
-                probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.1),
+                // Without a probe: a transparent texel and the far-plane depth ("nothing"); the
+                // lookup that would read the surface depth does not run.
+                probe_color: inputs.probe.map_or(&self.no_probe, |p| p.color),
+                probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.depth),
+                probe_surface: inputs.probe.map_or(&self.no_probe_surface, |p| p.surface),
                 scene_normal: inputs.scene_normal.unwrap_or(self.ssr.no_normal()),
             },
         );

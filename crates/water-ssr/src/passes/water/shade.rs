@@ -28,6 +28,8 @@ pub struct ShadeInputs<'a> {
     pub probe_color: &'a wgpu::TextureView,
     /// The planar probe's depth, `Depth32Float`.
     pub probe_depth: &'a wgpu::TextureView,
+    /// The planar probe's surface depth ([`crate::passes::planar::PROBE_SURFACE_FORMAT`]).
+    pub probe_surface: &'a wgpu::TextureView,
     /// The scene's normals turned toward the camera (float, xyz), or a zero texel.
     pub scene_normal: &'a wgpu::TextureView,
 }
@@ -149,6 +151,7 @@ impl WaterShadePass {
             texture_entry(8, float, d2),
             texture_entry(9, depth.sample_type(), d2),
             texture_entry(10, unfilterable, d2),
+            texture_entry(12, unfilterable, d2),
         ];
         entries.extend(depth.layout_entry());
         let input_layout = device
@@ -220,6 +223,7 @@ impl WaterShadePass {
             wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe_color) },
             wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe_depth) },
             wgpu::BindGroupEntry { binding: 10, resource: view(inputs.scene_normal) },
+            wgpu::BindGroupEntry { binding: 12, resource: view(inputs.probe_surface) },
         ];
         entries.extend(self.depth.group_entry());
         let input = device.create_bind_group(&wgpu::BindGroupDescriptor {
