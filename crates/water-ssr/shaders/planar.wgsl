@@ -131,9 +131,10 @@ fn probe_face_normal(uv: vec2<f32>) -> vec3<f32> {
 // Whether the face the probe found at `uv`, at world point `x` on the reflected ray `r`, is
 // seen by the camera at `eye` from its other side than the ray's: then the camera cannot see
 // that face at `x`, whatever it shows within a depth buffer's precision of it (from above,
-// the hull's outer side just under the gunwale, behind the wall's 8 cm: measured on
-// `top-down`, 35 such pixels within 4 cm of the true hit that the probe had been refused).
-// The reference classifies a hit seen from behind as hidden by the same test.
+// the hull's outer side just under the gunwale, behind the wall's 8 cm: on `top-down` the
+// probe had been refused at 40 such pixels, its distance within 4 cm of the true hit's at 38
+// and within 11 cm at all). The reference classifies a hit seen from behind as hidden by the
+// same test.
 fn probe_face_seen_from_behind(uv: vec2<f32>, x: vec3<f32>, r: vec3<f32>, eye: vec3<f32>) -> bool {
     let n = probe_face_normal(uv);
     return dot(n, eye - x) * dot(n, -r) < 0.0;
