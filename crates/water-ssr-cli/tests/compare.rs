@@ -69,6 +69,18 @@ const MEASURED: [(&str, &str, f64, f64, f64, f64); 12] = [
 /// few silhouette pixels between LLVM versions; 0.02 is about 2% of the hit pixels.
 const MARGIN: f64 = 0.02;
 
+/// `compare`'s rows for `hiz` and `hiz+planar` on `case` at the size, 640x360 (JSON
+/// written under `dir`).
+fn hiz_with_and_without_planar(dir: &Path, case: &str) -> (Value, Value) {
+    let json = dir.join(format!("{case}-640.json"));
+    let args = ["--suite", case, "--method", "hiz,hiz+planar", "--width", "640", "--height", "360", "--json"];
+    let out = compare(&[&args[..], &[json.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows: Vec<Value> = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!((&rows[0]["method"], &rows[1]["method"]), (&Value::from("hiz"), &Value::from("hiz+planar")));
+    (rows[0].clone(), rows[1].clone())
+}
+
 #[test]
 fn compare_on_calm_and_top_down() {
     let dir = temp_dir("cli_compare");
@@ -138,13 +150,7 @@ fn compare_on_calm_and_top_down() {
     // wrong (docs/method.md; 180 before the probe's faces seen from behind were its own). The
     // probe is cut at the lowest the water reaches: cut at the plane, two contact pixels were
     // placed 0.2 m off and the false hits were 0.32%.
-    let large = dir.join("top-down-640.json");
-    let args = ["--suite", "top-down", "--method", "hiz,hiz+planar", "--width", "640", "--height", "360", "--json"];
-    let out = compare(&[&args[..], &[large.to_str().unwrap()]].concat());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let large: Vec<Value> = serde_json::from_slice(&std::fs::read(&large).unwrap()).unwrap();
-    let (alone, filled) = (&large[0], &large[1]);
-    assert_eq!((&alone["method"], &filled["method"]), (&Value::from("hiz"), &Value::from("hiz+planar")));
+    let (alone, filled) = &hiz_with_and_without_planar(&dir, "top-down");
     let missed = number(filled, "missed_hit_rate");
     let (false_alone, false_filled) = (number(alone, "false_hit_rate"), number(filled, "false_hit_rate"));
     eprintln!("top-down 640x360 hiz+planar: missed {missed:.3}, false {false_filled:.3} (hiz {false_alone:.3}), {}", filled["fallback"]);
@@ -159,6 +165,16 @@ fn compare_on_calm_and_top_down() {
     assert!(unavoidable > 50.0 && fills >= 0.85 * unavoidable, "top-down: {fills} of {unavoidable} unavoidable misses filled");
     assert!(wrong <= 0.05 * fills, "top-down: {wrong} pixels made wrong for {fills} filled");
     assert!(row("top-down", "hiz").get("fallback").is_none(), "no fallback figures without a fallback");
+    // The boat cut by the frame's left edge: the probe fills what is off screen without a
+    // false hit more than Hi-Z alone. Measured: 20 wrong hits of 7.8k with the fallback
+    // (0.258%) against 20 of 7.5k (0.266%); before the probe drew the boat's sharp edges, 23
+    // (0.296%): three rays through a face seen edge-on from the mirrored eye (docs/method.md).
+    let (alone, filled) = &hiz_with_and_without_planar(&dir, "partly-off-screen");
+    let (false_alone, false_filled) = (number(alone, "false_hit_rate"), number(filled, "false_hit_rate"));
+    let missed = number(filled, "missed_hit_rate");
+    eprintln!("partly-off-screen 640x360 hiz+planar: missed {missed:.4}, false {false_filled:.5} (hiz {false_alone:.5})");
+    assert!(false_filled <= false_alone, "partly-off-screen with the planar fallback: false hits {false_filled:.5}, hiz {false_alone:.5}");
+    assert!(missed <= 0.05, "partly-off-screen with the planar fallback misses {missed:.3} of the true hits (the issue's bound: 0.05)");
     // Hi-Z's fetches against the seed's march, at the seed's defaults.
     let (hiz, linear) = (row("calm", "hiz"), row("calm", "linear"));
     let ratio = |key: &str| number(hiz, key) / number(linear, key);

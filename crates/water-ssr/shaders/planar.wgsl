@@ -78,10 +78,14 @@ fn probe_texel(uv: vec2<f32>) -> vec2<i32> {
     return vec2<i32>(min(probe_safe_uv(uv) * size, size - 1.0));
 }
 
+// Linear view depth of the probe's NDC depth `d`; far beyond anything for the clear (1).
+fn probe_view_depth(d: f32) -> f32 {
+    return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
+}
+
 // Linear view depth stored in the probe at `uv`; far beyond anything where nothing was drawn.
 fn probe_stored_depth(uv: vec2<f32>) -> f32 {
-    let d = load_depth(probe_depth, probe_texel(uv));
-    return select(probe.params.w / (d + probe.params.z), 1e30, d >= 1.0);
+    return probe_view_depth(load_depth(probe_depth, probe_texel(uv)));
 }
 
 // The NDC depth of the face drawn at `uv` (1 where none is).
@@ -93,9 +97,7 @@ fn probe_face_depth(uv: vec2<f32>) -> f32 {
 // nothing) by more than PROBE_CROSSING_GAP: a crossing there is one of a surface the probe's
 // colour does not hold.
 fn probe_edge_in_front(uv: vec2<f32>) -> bool {
-    let face = probe_face_depth(uv);
-    let shown = select(probe.params.w / (face + probe.params.z), 1e30, face >= 1.0);
-    return shown - probe_stored_depth(uv) > PROBE_CROSSING_GAP;
+    return probe_view_depth(probe_face_depth(uv)) - probe_stored_depth(uv) > PROBE_CROSSING_GAP;
 }
 
 // The world point (unmirrored) of the face drawn at probe texel `t`; w = 0 where none is.
