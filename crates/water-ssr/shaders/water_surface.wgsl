@@ -2,10 +2,10 @@
 //
 // The mesh (water_mesh.wgsl, each vertex built from its index) is displaced by the Gerstner
 // sum in the vertex shader, less the waves too short for the vertex's cell; the fragment
-// shader writes what the trace and the shading need: the world position and the analytic
-// normal of every wave, evaluated per pixel from the undisplaced position (so short waves stay
-// in the normal, Bruneton et al. 2010). Water behind the clip depth lies inside a hull and is
-// not drawn. Needs common.wgsl, gerstner.wgsl and water_mesh.wgsl.
+// shader writes the world position and the undisplaced position, from which water_normal.wgsl
+// then evaluates the analytic normal of every wave per pixel (so short waves stay in the
+// normal, Bruneton et al. 2010). Water behind the clip depth lies inside a hull and is not
+// drawn. Needs common.wgsl, gerstner.wgsl and water_mesh.wgsl.
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<uniform> water: Water;
@@ -34,8 +34,8 @@ fn vs_main(@builtin(vertex_index) index: u32) -> VertexOutput {
 struct SurfaceOutput {
     // xyz: world position; w: 1 (water).
     @location(0) position: vec4<f32>,
-    // xyz: world-space unit normal.
-    @location(1) normal: vec4<f32>,
+    // xy: the undisplaced grid position (world x, z), water_normal.wgsl's input.
+    @location(1) rest: vec2<f32>,
 };
 
 @fragment
@@ -45,5 +45,5 @@ fn fs_main(in: VertexOutput) -> SurfaceOutput {
     if in.clip.z > load_depth(clip_depth, min(vec2<i32>(in.clip.xy), last)) {
         discard;
     }
-    return SurfaceOutput(vec4<f32>(in.world, 1.0), vec4<f32>(gerstner_normal(in.rest), 0.0));
+    return SurfaceOutput(vec4<f32>(in.world, 1.0), in.rest);
 }

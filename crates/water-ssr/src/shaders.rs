@@ -25,6 +25,8 @@ pub const SKY: &str = include_str!("../shaders/sky.wgsl");
 pub const WATER_MESH: &str = include_str!("../shaders/water_mesh.wgsl");
 /// The water surface pass: position and normal targets.
 pub const WATER_SURFACE: &str = include_str!("../shaders/water_surface.wgsl");
+/// The water surface pass's deferred normal.
+pub const WATER_NORMAL: &str = include_str!("../shaders/water_normal.wgsl");
 /// The planar probe's pass (after the boat's shading).
 pub const PLANAR_PROBE: &str = include_str!("../shaders/planar_probe.wgsl");
 /// The planar probe's clear of its region.
@@ -148,6 +150,11 @@ pub fn water_surface_module(caps: &Capabilities) -> String {
     module(&[&depth, COMMON, GERSTNER, WATER_MESH, WATER_SURFACE])
 }
 
+/// Complete module source of the water surface pass's deferred normal.
+pub fn water_normal_module() -> String {
+    module(&[FULLSCREEN, GERSTNER, WATER_NORMAL])
+}
+
 /// Complete module source of the water shading pass for a device of `caps`; without `probe` the planar fallback's
 /// lookup is compiled out (under a uniform test alone it doubled the pass on llvmpipe).
 pub fn water_shade_module(probe: bool, caps: &Capabilities) -> String {
@@ -247,6 +254,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         ("planar_probe".to_owned(), planar_probe_module()),
         ("planar_probe_clear".to_owned(), planar_probe_clear_module()),
         ("sky".to_owned(), sky_module()),
+        ("water_normal".to_owned(), water_normal_module()),
     ];
     for (suffix, caps) in [("", &full), ("_float_depth", &gl)] {
         all.push((format!("water_surface{suffix}"), water_surface_module(caps)));
@@ -274,6 +282,7 @@ pub fn no_compute_modules() -> Vec<(String, String)> {
         ("planar_probe_clear".to_owned(), planar_probe_clear_module()),
         ("sky".to_owned(), sky_module()),
         ("water_surface".to_owned(), water_surface_module(&caps)),
+        ("water_normal".to_owned(), water_normal_module()),
         ("water_shade".to_owned(), water_shade_module(false, &caps)),
         ("water_shade_probe".to_owned(), water_shade_module(true, &caps)),
         ("debug_view".to_owned(), debug_view_module(&caps)),

@@ -154,9 +154,24 @@ pub(crate) fn fullscreen_pipeline(
     targets: &[Option<wgpu::ColorTargetState>],
     coverage: Coverage,
 ) -> wgpu::RenderPipeline {
-    let near = [("FULLSCREEN_DEPTH", 0.0)];
-    let constants: &[(&str, f64)] = if coverage == Coverage::Marks { &near } else { &[] };
-    let options = wgpu::PipelineCompilationOptions { constants, ..Default::default() };
+    fullscreen_pipeline_with(device, label, (layout, module), fragment, targets, coverage, &[])
+}
+
+/// [`fullscreen_pipeline`] with the module's override `constants` set.
+pub(crate) fn fullscreen_pipeline_with(
+    device: &wgpu::Device,
+    label: &str,
+    (layout, module): (&wgpu::PipelineLayout, &wgpu::ShaderModule),
+    fragment: &str,
+    targets: &[Option<wgpu::ColorTargetState>],
+    coverage: Coverage,
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
+    let mut constants = constants.to_vec();
+    if coverage == Coverage::Marks {
+        constants.push(("FULLSCREEN_DEPTH", 0.0));
+    }
+    let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
@@ -275,6 +290,16 @@ pub(crate) fn depth_attachment(view: &wgpu::TextureView, clear: bool) -> Option<
         depth_ops: Some(wgpu::Operations { load, store: wgpu::StoreOp::Store }),
         stencil_ops: None,
     })
+}
+
+/// `timestamps` spread over two render passes recorded one after the other: the first
+/// writes the beginning, the second the end, so that the query spans both.
+pub(crate) fn span_two_passes(
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> (Option<wgpu::RenderPassTimestampWrites<'_>>, Option<wgpu::RenderPassTimestampWrites<'_>>) {
+    let Some(t) = timestamps else { return (None, None) };
+    let first = wgpu::RenderPassTimestampWrites { end_of_pass_write_index: None, ..t.clone() };
+    (Some(first), Some(wgpu::RenderPassTimestampWrites { beginning_of_pass_write_index: None, ..t }))
 }
 
 /// A depth target as a read-only attachment, for passes of [`Coverage::Depth`] and

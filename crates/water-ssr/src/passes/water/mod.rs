@@ -10,7 +10,7 @@ pub mod shade;
 pub mod surface;
 
 use shade::{ShadeInputs, ShadeTargets, WaterShadePass};
-use surface::{SurfaceTargets, WaterSurfacePass};
+use surface::{SurfaceGroups, SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
 use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
@@ -69,7 +69,7 @@ pub struct WaterBindings {
     /// The shading's mask of the pixels that need the probe lookup, with the fallback on
     /// ([`ShadeTargets::mask`]).
     pub shade_mask: Target,
-    surface_group: wgpu::BindGroup,
+    surface_groups: SurfaceGroups,
     shade_group: shade::ShadeGroups,
     /// Whether the inputs had scene normals (seeing hits from the water needs them).
     scene_normals: bool,
@@ -182,13 +182,13 @@ impl WaterPass {
                 scene_normal: inputs.scene_normal.unwrap_or(self.ssr.no_normal()),
             },
         );
-        let surface_group = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip));
+        let surface_groups = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip), size);
         WaterBindings {
             surface_position,
             surface_normal,
             ssr,
             shade_mask,
-            surface_group,
+            surface_groups,
             shade_group,
             scene_normals: inputs.scene_normal.is_some(),
         }
@@ -201,8 +201,8 @@ impl WaterPass {
         let water = WaterUniform::new(frame.water, frame.time);
         let shading = water.with_hits(frame.ssr, frame.scene_material.filter(|_| bindings.scene_normals));
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
-        self.surface.prepare(device, queue, (&camera, &water), &mesh);
         let rows = WaterRows { first: frame.camera.first_row_below(frame.water.highest_level(), frame.size), size: frame.size };
+        self.surface.prepare(device, queue, (&camera, &water), &mesh, rows);
         self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr, rows);
         self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe, rows);
     }
@@ -217,7 +217,7 @@ impl WaterPass {
     ) {
         let surface =
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
-        self.surface.record(encoder, &bindings.surface_group, &surface, timestamps.surface);
+        self.surface.record(encoder, &bindings.surface_groups, &surface, timestamps.surface);
         self.ssr.record(encoder, &bindings.ssr, timestamps.ssr);
         let shade = ShadeTargets { water: targets.depth, mask: &bindings.shade_mask.view };
         self.shade.record(encoder, &bindings.shade_group, targets.color, shade, targets.debug, timestamps.shade);

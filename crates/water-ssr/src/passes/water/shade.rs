@@ -3,7 +3,7 @@
 
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
-    texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads, WaterRows,
+    span_two_passes, texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads, WaterRows,
 };
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
@@ -266,17 +266,7 @@ impl WaterShadePass {
         debug: Option<(&wgpu::TextureView, &wgpu::TextureView)>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let (first, second) = match timestamps {
-            Some(t) if self.probe_on => {
-                let end = t.end_of_pass_write_index;
-                let first = wgpu::RenderPassTimestampWrites { end_of_pass_write_index: None, ..t.clone() };
-                (
-                    Some(first),
-                    Some(wgpu::RenderPassTimestampWrites { beginning_of_pass_write_index: None, end_of_pass_write_index: end, ..t }),
-                )
-            }
-            t => (t, None),
-        };
+        let (first, second) = if self.probe_on { span_two_passes(timestamps) } else { (timestamps, None) };
         let clear = Some(wgpu::Color::TRANSPARENT);
         let water = read_only_depth_attachment(targets.water);
         let input = &groups.input;

@@ -1,5 +1,8 @@
 //! The water's geometry: the Gerstner-displaced mesh, writing world position and analytic
-//! normal per pixel and the water's depth (`docs/method.md`, "The water surface pass").
+//! normal per pixel and the water's depth (`docs/method.md`, "The water surface pass"). Two
+//! render passes: the mesh writes the position, the undisplaced grid position and the depth;
+//! a full-screen pass over the water's depth then evaluates the normal from the undisplaced
+//! position, once per pixel rather than once per small triangle covering it.
 
 use wgpu::util::DeviceExt;
 
@@ -7,10 +10,11 @@ use crate::scene::water_mesh::MeshUniform;
 use crate::scene::{GridShape, MeshView};
 
 use crate::passes::{
-    color_attachment, depth_attachment, depth_state, opaque, texture_entry_for, uniform_buffer, uniform_entry, DepthReads,
+    color_attachment, depth_attachment, depth_state, fullscreen_pipeline_with, opaque, read_only_depth_attachment, span_two_passes,
+    texture_entry, texture_entry_for, uniform_buffer, uniform_entry, Coverage, DepthReads, WaterRows,
 };
 use crate::settings::MAX_WAVES;
-use crate::targets::{NORMAL_FORMAT, POSITION_FORMAT};
+use crate::targets::{Target, NORMAL_FORMAT, POSITION_FORMAT, REST_FORMAT};
 use crate::uniforms::{CameraUniform, WaterUniform};
 
 /// The mesh's index buffer, for grids of at most `shape`, and how much of it this frame
@@ -28,6 +32,12 @@ pub const DEPTH_SAMPLER: (u32, u32) = (0, 4);
 /// The name of the override constant in `gerstner.wgsl` that fixes how many waves are summed.
 const WAVE_COUNT_OVERRIDE: &str = "WAVE_COUNT";
 
+/// The pipelines of one live wave count: the mesh, then the normal.
+struct SurfacePipelines {
+    geometry: wgpu::RenderPipeline,
+    normal: wgpu::RenderPipeline,
+}
+
 /// Draws the water mesh into the position and normal targets and a depth target.
 pub struct WaterSurfacePass {
     depth: DepthReads,
@@ -37,11 +47,16 @@ pub struct WaterSurfacePass {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
-    /// One pipeline per live wave count (index), built when a count is first drawn: the
-    /// count is the shader's `WAVE_COUNT`, so that its loops unroll.
-    pipelines: Vec<Option<wgpu::RenderPipeline>>,
+    normal_layout: wgpu::BindGroupLayout,
+    normal_pipeline_layout: wgpu::PipelineLayout,
+    normal_module: wgpu::ShaderModule,
+    /// One set per live wave count (index), built when a count is first drawn: the count is
+    /// the shaders' `WAVE_COUNT`, so that their loops unroll.
+    pipelines: Vec<Option<SurfacePipelines>>,
     /// The live wave count of the last [`Self::prepare`].
     wave_count: usize,
+    /// The rows that can show water, of the last [`Self::prepare`].
+    rows: WaterRows,
     indices: Option<MeshIndices>,
 }
 
@@ -53,6 +68,15 @@ pub struct SurfaceTargets<'a> {
     pub normal: &'a wgpu::TextureView,
     /// Depth (`Depth32Float`); cleared to far.
     pub depth: &'a wgpu::TextureView,
+}
+
+/// The surface pass's bind groups and its own target, for one clip depth and size
+/// ([`WaterSurfacePass::bind`]).
+pub struct SurfaceGroups {
+    geometry: wgpu::BindGroup,
+    normal: wgpu::BindGroup,
+    /// The undisplaced grid position ([`REST_FORMAT`]), from the mesh to the normal.
+    rest: Target,
 }
 
 impl WaterSurfacePass {
@@ -79,6 +103,20 @@ impl WaterSurfacePass {
             label: Some("WaterSurfacePass::shader"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::water_surface_module(&caps).into()),
         });
+        let unfilterable = wgpu::TextureSampleType::Float { filterable: false };
+        let normal_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("WaterSurfacePass::normal_layout"),
+            entries: &[uniform_entry(0, wgpu::ShaderStages::FRAGMENT), texture_entry(1, unfilterable, wgpu::TextureViewDimension::D2)],
+        });
+        let normal_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("WaterSurfacePass::normal_pipeline_layout"),
+            bind_group_layouts: &[Some(&normal_layout)],
+            immediate_size: 0,
+        });
+        let normal_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("WaterSurfacePass::normal_shader"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::water_normal_module().into()),
+        });
         Self {
             depth,
             camera: uniform_buffer::<CameraUniform>(device, "WaterSurfacePass::camera"),
@@ -87,18 +125,22 @@ impl WaterSurfacePass {
             layout,
             pipeline_layout,
             module,
+            normal_layout,
+            normal_pipeline_layout,
+            normal_module,
             pipelines: (0..=MAX_WAVES).map(|_| None).collect(),
             wave_count: 0,
+            rows: WaterRows { first: 0, size: (0, 0) },
             indices: None,
         }
     }
 
-    /// The pipeline summing `wave_count` waves.
-    fn pipeline(&self, device: &wgpu::Device, wave_count: usize) -> wgpu::RenderPipeline {
+    /// The pipelines summing `wave_count` waves.
+    fn pipelines(&self, device: &wgpu::Device, wave_count: usize) -> SurfacePipelines {
         let constants = [(WAVE_COUNT_OVERRIDE, wave_count as f64)];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(&format!("WaterSurfacePass::pipeline_{wave_count}_waves")),
+        let geometry = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(&format!("WaterSurfacePass::geometry_{wave_count}_waves")),
             layout: Some(&self.pipeline_layout),
             vertex: wgpu::VertexState {
                 module: &self.module,
@@ -113,15 +155,26 @@ impl WaterSurfacePass {
                 module: &self.module,
                 entry_point: Some("fs_main"),
                 compilation_options: options,
-                targets: &[opaque(POSITION_FORMAT), opaque(NORMAL_FORMAT)],
+                targets: &[opaque(POSITION_FORMAT), opaque(REST_FORMAT)],
             }),
             multiview_mask: None,
             cache: None,
-        })
+        });
+        let normal = fullscreen_pipeline_with(
+            device,
+            &format!("WaterSurfacePass::normal_{wave_count}_waves"),
+            (&self.normal_pipeline_layout, &self.normal_module),
+            "fs_normal",
+            &[opaque(NORMAL_FORMAT)],
+            Coverage::Depth,
+            &constants,
+        );
+        SurfacePipelines { geometry, normal }
     }
 
-    /// The bind group over a clip depth (water behind it is not drawn).
-    pub fn bind(&self, device: &wgpu::Device, clip_depth: &wgpu::TextureView) -> wgpu::BindGroup {
+    /// The bind groups over a clip depth (water behind it is not drawn), with the pass's own
+    /// target for output `size`.
+    pub fn bind(&self, device: &wgpu::Device, clip_depth: &wgpu::TextureView, size: (u32, u32)) -> SurfaceGroups {
         let mut entries = vec![
             wgpu::BindGroupEntry { binding: 0, resource: self.camera.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 1, resource: self.water.as_entire_binding() },
@@ -129,20 +182,39 @@ impl WaterSurfacePass {
             wgpu::BindGroupEntry { binding: 3, resource: self.mesh_uniform.as_entire_binding() },
         ];
         entries.extend(self.depth.group_entry());
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
+        let geometry = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("WaterSurfacePass::group"),
             layout: &self.layout,
             entries: &entries,
-        })
+        });
+        let rest = Target::new(device, "WaterSurfacePass::rest", size, REST_FORMAT);
+        let normal = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("WaterSurfacePass::normal_group"),
+            layout: &self.normal_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.water.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&rest.view) },
+            ],
+        });
+        SurfaceGroups { geometry, normal, rest }
     }
 
     /// Uploads this frame's camera, waves and mesh for `view`, rebuilding the index buffer
-    /// when the largest grid of the view's kind and size changed, and building the pipeline
-    /// for the live wave count if it is the first frame with that count.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, uniforms: (&CameraUniform, &WaterUniform), view: &MeshView) {
+    /// when the largest grid of the view's kind and size changed, and building the pipelines
+    /// for the live wave count if it is the first frame with that count. The normal is
+    /// evaluated only on `rows`.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        uniforms: (&CameraUniform, &WaterUniform),
+        view: &MeshView,
+        rows: WaterRows,
+    ) {
         self.wave_count = (uniforms.1.wave_count as usize).min(MAX_WAVES);
+        self.rows = rows;
         if self.pipelines[self.wave_count].is_none() {
-            self.pipelines[self.wave_count] = Some(self.pipeline(device, self.wave_count));
+            self.pipelines[self.wave_count] = Some(self.pipelines(device, self.wave_count));
         }
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(uniforms.0));
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(uniforms.1));
@@ -161,28 +233,46 @@ impl WaterSurfacePass {
         self.indices.as_mut().expect("built above").count = view.shape().index_count() as u32;
     }
 
-    /// Draws the mesh of the last [`Self::prepare`].
+    /// Draws the mesh of the last [`Self::prepare`], then the normal under it; the
+    /// timestamps span both.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        group: &wgpu::BindGroup,
+        groups: &SurfaceGroups,
         targets: &SurfaceTargets<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let (geometry_time, normal_time) = span_two_passes(timestamps);
+        let pipelines = self.pipelines[self.wave_count].as_ref();
         let clear = Some(wgpu::Color::TRANSPARENT);
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("WaterSurfacePass::pass"),
+                color_attachments: &[color_attachment(targets.position, clear), color_attachment(&groups.rest.view, clear)],
+                depth_stencil_attachment: depth_attachment(targets.depth, true),
+                timestamp_writes: geometry_time,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if let (Some(indices), Some(pipelines)) = (self.indices.as_ref().filter(|m| m.count > 0), pipelines) {
+                pass.set_pipeline(&pipelines.geometry);
+                pass.set_bind_group(0, &groups.geometry, &[]);
+                pass.set_index_buffer(indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..indices.count, 0, 0..1);
+            }
+        }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("WaterSurfacePass::pass"),
-            color_attachments: &[color_attachment(targets.position, clear), color_attachment(targets.normal, clear)],
-            depth_stencil_attachment: depth_attachment(targets.depth, true),
-            timestamp_writes: timestamps,
+            label: Some("WaterSurfacePass::normal_pass"),
+            color_attachments: &[color_attachment(targets.normal, clear)],
+            depth_stencil_attachment: read_only_depth_attachment(targets.depth),
+            timestamp_writes: normal_time,
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(indices) = self.indices.as_ref().filter(|m| m.count > 0) else { return };
-        let Some(pipeline) = &self.pipelines[self.wave_count] else { return };
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, group, &[]);
-        pass.set_index_buffer(indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..indices.count, 0, 0..1);
+        let Some(pipelines) = pipelines else { return };
+        self.rows.scissor(&mut pass);
+        pass.set_pipeline(&pipelines.normal);
+        pass.set_bind_group(0, &groups.normal, &[]);
+        pass.draw(0..3, 0..1);
     }
 }
