@@ -33,6 +33,11 @@
 // The probe's faces' NDC depth (r; 1 = none), without its edges; a 1x1 stand-in when off.
 @group(1) @binding(12) var probe_surface: texture_2d<f32>;
 
+// False in the shading of the pixels that the trace's mask leaves unmarked (no hit can have
+// been written there): the hit and all it needs are then never read (passes/water/shade.rs,
+// `SplitPipelines`).
+override SHADE_HITS: bool = true;
+
 // Water this close to the probe's plane (y = 0, planar.wgsl's mirror), in metres, with a
 // normal this close to straight up, is flat: the planar probe is its exact mirror image.
 const FLAT_WATER: f32 = 1e-4;
@@ -146,7 +151,10 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
     let sky = textureSampleLevel(sky_cube, linear_sampler, r, 0.0).rgb;
 
     var out: Shaded;
-    let hit = textureLoad(ssr_hit, texel, 0);
+    var hit = vec4<f32>(0.0);
+    if SHADE_HITS {
+        hit = textureLoad(ssr_hit, texel, 0);
+    }
     // The scene colour's alpha at the hit is part of the trace's weight, which decides
     // whether the probe lookup is wanted (`probe_needed`).
     if hit.z > 0.0 {
@@ -190,7 +198,9 @@ fn shade(texel: vec2<i32>, world: vec3<f32>) -> Shaded {
         }
         out.reflection += (1.0 - out.reflection.a) * p.color;
     }
-    out.aux.z = textureLoad(ssr_fetches, texel, 0).x;
+    if SHADE_HITS {
+        out.aux.z = textureLoad(ssr_fetches, texel, 0).x;
+    }
     let reflected = out.reflection.rgb + (1.0 - out.reflection.a) * sky;
     let weight = select(water.reflectivity, schlick(water.fresnel.y, dot(n, v)), water.fresnel.x > 0.5);
     out.color = diffuse + specular + weight * reflected;

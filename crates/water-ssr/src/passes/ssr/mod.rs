@@ -86,13 +86,24 @@ pub struct SceneTriangles<'a> {
     pub buffers: TriangleBuffers<'a>,
 }
 
+/// What the full-resolution hit and fetch texels hold where the trace marked no ray
+/// ([`SsrPass::record`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Misses {
+    /// A miss and no fetches: the targets are cleared first.
+    Cleared,
+    /// Whatever they held: only the pixels [`SsrPass::hit_mask`] marks are defined.
+    Unwritten,
+}
+
 /// The trace's size-dependent resources: its outputs, the pyramid, and the bind groups over
 /// one set of [`SsrInputs`]. Both trace resolutions' are built, so that the setting can
 /// change from frame to frame.
 pub struct SsrTargets {
-    /// Per pixel: hit UV, confidence, hit distance ([`HIT_FORMAT`]).
+    /// Per pixel: hit UV, confidence, hit distance ([`HIT_FORMAT`]); with
+    /// [`Misses::Unwritten`], defined only where [`SsrPass::hit_mask`] is marked.
     pub hit: Target,
-    /// Per pixel: fetches made ([`FETCH_FORMAT`]); at half resolution, a quarter of the
+    /// Per pixel (defined as [`SsrTargets::hit`] is): fetches made ([`FETCH_FORMAT`]); at half resolution, a quarter of the
     /// fetches of the ray that served the pixel (0 where the pixel's own ray cannot hit, which
     /// the upsample skips) plus those of its retrace.
     pub fetches: Target,
@@ -314,6 +325,15 @@ pub struct SsrPass {
 }
 
 impl SsrPass {
+    /// After [`Self::record`], a mask marked (depth 0) on every pixel whose hit texel the
+    /// trace may have written and on no other (depth 1): the full-resolution trace's mask.
+    /// `None` at half resolution, where the retrace narrows the mask to the pixels it traced
+    /// again.
+    pub fn hit_mask<'a>(&self, targets: &'a SsrTargets) -> Option<&'a wgpu::TextureView> {
+        let half = self.resolution == TraceResolution::Half && self.pipelines.get(self.method).is_some();
+        (!half).then_some(&targets.trace_mask.view)
+    }
+
     /// The zero normal texel bound where a scene gives no normals (nothing is refused as a
     /// back face); the water's shading binds the same one.
     pub(crate) fn no_normal(&self) -> &wgpu::TextureView {
@@ -515,7 +535,12 @@ impl SsrPass {
     /// upsample run only where a classification, drawn first in the same pass, found a ray to
     /// follow ([`SsrTargets::trace_mask`], [`HalfTargets::mask`]), the retrace only where the
     /// upsample asked for it ([`SsrTargets::retrace_wanted`]).
-    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>) {
+    ///
+    /// With `misses` [`Misses::Unwritten`] and a mask from [`Self::hit_mask`], the
+    /// full-resolution hit and fetch texels of the pixels the mask leaves unmarked are not
+    /// cleared: they keep whatever they held, for a reader that reads only the marked ones
+    /// (clearing them cost about 2.5 ms a frame at 1280x720 on llvmpipe).
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>, misses: Misses) {
         match (&self.pyramid, &targets.pyramid) {
             (Some(pass), Some(pyramid)) if self.enabled && self.method == TraceMethod::HiZ => {
                 pass.record(encoder, pyramid, timestamps.pyramid);
@@ -548,10 +573,11 @@ impl SsrPass {
             }
         }
         let pipelines = self.pipelines.get(self.method);
-        let half = self.resolution == TraceResolution::Half && pipelines.is_some();
+        let half = self.hit_mask(targets).is_none();
         let clear = Some(wgpu::Color::TRANSPARENT);
         let (hit, fetches) = if half { (&targets.half.hit, &targets.half.fetches) } else { (&targets.hit, &targets.fetches) };
-        let mut attachments = vec![color_attachment(&hit.view, clear), color_attachment(&fetches.view, clear)];
+        let hit_clear = if half || misses == Misses::Cleared { clear } else { None };
+        let mut attachments = vec![color_attachment(&hit.view, hit_clear), color_attachment(&fetches.view, hit_clear)];
         if half {
             attachments.push(color_attachment(&targets.half.guide.view, clear));
         }

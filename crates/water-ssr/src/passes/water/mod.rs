@@ -13,7 +13,7 @@ use shade::{ShadeInputs, ShadeTargets, WaterShadePass};
 use surface::{SurfaceGroups, SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
-use crate::passes::ssr::{SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+use crate::passes::ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
 use crate::passes::WaterRows;
 use crate::scene::{BoatMaterial, MeshView};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
@@ -218,8 +218,9 @@ impl WaterPass {
         let surface =
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
         self.surface.record(encoder, &bindings.surface_groups, &surface, timestamps.surface);
-        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr);
-        let shade = ShadeTargets { water: targets.depth, mask: &bindings.shade_mask.view };
+        let misses = if self.shade.reads_every_hit() { Misses::Cleared } else { Misses::Unwritten };
+        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr, misses);
+        let shade = ShadeTargets { water: targets.depth, mask: &bindings.shade_mask.view, hits: self.ssr.hit_mask(&bindings.ssr) };
         self.shade.record(encoder, &bindings.shade_group, targets.color, shade, targets.debug, timestamps.shade);
     }
 }

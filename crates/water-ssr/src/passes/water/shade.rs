@@ -2,7 +2,7 @@
 //! traced reflection and the sky (`docs/method.md`, "Shading").
 
 use crate::passes::{
-    color_attachment, depth_attachment, fullscreen_pipeline, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
+    color_attachment, depth_attachment, fullscreen_pipeline_with, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
     span_two_passes, texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads, WaterRows,
 };
 use crate::targets::DEBUG_FORMAT;
@@ -57,7 +57,16 @@ pub struct ShadeTargets<'a> {
     /// A `Depth32Float` target of the output's size, cleared and written: with the fallback,
     /// the water pixels that need the probe lookup.
     pub mask: &'a wgpu::TextureView,
+    /// The trace's mask (`Depth32Float`, read only), where it holds every pixel whose hit
+    /// texel the trace may have written (marked with the near plane, the rest far): without
+    /// the fallback, the marked pixels are shaded with the hit and the others without reading
+    /// it. `None`: every water pixel reads it.
+    pub hits: Option<&'a wgpu::TextureView>,
 }
+
+/// The name of the override constant in `water_shade.wgsl` that turns the reading of the
+/// trace's hit off.
+const SHADE_HITS_OVERRIDE: &str = "SHADE_HITS";
 
 /// The group and binding of the nearest sampler that reads the scene's and the probe's depth
 /// where depth is read as float ([`crate::shaders::depth_reads`]).
@@ -75,6 +84,8 @@ pub struct WaterShadePass {
     sampler: wgpu::Sampler,
     /// The shading without the planar fallback's lookup, wherever the surface pass drew water.
     without_probe: ShadePipelines,
+    /// The same, split by the trace's mask ([`ShadeTargets::hits`]).
+    split: SplitPipelines,
     /// With the fallback on: the first pass marking where the lookup is needed, and the
     /// second pass shading those pixels with it.
     with_probe: ProbePipelines,
@@ -108,6 +119,17 @@ struct ProbePipelines {
     marking: ShadePipelines,
     /// The shading with the lookup, on the marked pixels: it replaces the first pass's colour
     /// there.
+    marked: ShadePipelines,
+}
+
+/// The shading without the fallback, split by the trace's mask: where no hit can have been
+/// written it reads neither the hit nor what a hit needs (the scene's colour, depth and
+/// normal at the hit), which on llvmpipe every pixel of the pass pays for whether it hit or
+/// not. About four water pixels in five at the default view are unmarked.
+struct SplitPipelines {
+    /// The pixels the mask leaves unmarked, shaded as misses (`SHADE_HITS` false).
+    unmarked: ShadePipelines,
+    /// The marked pixels, shaded with the hit.
     marked: ShadePipelines,
 }
 
@@ -173,22 +195,34 @@ impl WaterShadePass {
         // Every shading entry comes as a pair, into the output and with the debug outputs
         // (`ShadePipelines`), so each pipeline here is built twice.
         type Targets = Vec<Option<wgpu::ColorTargetState>>;
-        let pipelines = |name: &str,
-                         module: &wgpu::ShaderModule,
-                         (main_entry, debug_entry): (&str, &str),
-                         (main, debug): (Targets, Targets),
-                         coverage| {
+        let pipelines_with = |name: &str,
+                              module: &wgpu::ShaderModule,
+                              (main_entry, debug_entry): (&str, &str),
+                              (main, debug): (Targets, Targets),
+                              coverage,
+                              constants: &[(&str, f64)]| {
             let label = |suffix: &str| format!("WaterShadePass::{name}{suffix}");
+            let build = |label: &str, entry, targets: &Targets| {
+                fullscreen_pipeline_with(device, label, (&layout, module), entry, targets, coverage, constants)
+            };
             ShadePipelines {
-                main: fullscreen_pipeline(device, &label("_pipeline"), &layout, module, main_entry, &main, coverage),
-                debug: fullscreen_pipeline(device, &label("_debug_pipeline"), &layout, module, debug_entry, &debug, coverage),
+                main: build(&label("_pipeline"), main_entry, &main),
+                debug: build(&label("_debug_pipeline"), debug_entry, &debug),
             }
         };
+        let pipelines = |name: &str, module, entries, targets, coverage| pipelines_with(name, module, entries, targets, coverage, &[]);
         let shading = ("fs_main", "fs_debug");
         let colour = (main_targets.clone(), debug_targets.clone());
+        let no_hits = [(SHADE_HITS_OVERRIDE, 0.0)];
         Self {
             // Shading runs only where the surface pass drew water.
             without_probe: pipelines("plain", &plain, shading, colour.clone(), Coverage::Depth),
+            // Over the trace's mask, so not limited to the water by a depth test: the shader
+            // discards what is not water (the marked pixels are all water).
+            split: SplitPipelines {
+                unmarked: pipelines_with("unmarked", &plain, shading, colour.clone(), Coverage::Unmarked, &no_hits),
+                marked: pipelines("traced", &plain, shading, colour.clone(), Coverage::Depth),
+            },
             with_probe: ProbePipelines {
                 // Over the mask, which it marks, so not limited to the water by a depth test:
                 // the shader discards what is not water.
@@ -234,6 +268,13 @@ impl WaterShadePass {
         ShadeGroups { input }
     }
 
+    /// Whether this frame's shading reads the trace's hit on every water pixel, even where
+    /// [`ShadeTargets::hits`] is given (with the fallback on), rather than only where it is
+    /// marked: the trace must then clear the others.
+    pub fn reads_every_hit(&self) -> bool {
+        self.probe_on
+    }
+
     /// Uploads this frame's uniforms; a zeroed `probe` leaves the fallback off.
     pub fn prepare(
         &mut self,
@@ -252,8 +293,9 @@ impl WaterShadePass {
         queue.write_buffer(&self.water, 0, bytemuck::bytes_of(water));
     }
 
-    /// Shades the water over `color` (loaded), where `targets.water` holds water; with
-    /// `debug`, also writes the reflection layer and trace data (cleared to zero first).
+    /// Shades the water over `color` (loaded), where `targets.water` holds water (split by
+    /// `targets.hits` where given); with `debug`, also writes the reflection layer and trace
+    /// data (cleared to zero first).
     /// With the fallback on, the first pass marks `targets.mask` where the lookup is needed
     /// (instead of testing `targets.water`), and a second pass over the mask shades those
     /// pixels again with it; the timestamps span both.
@@ -270,21 +312,26 @@ impl WaterShadePass {
         let clear = Some(wgpu::Color::TRANSPARENT);
         let water = read_only_depth_attachment(targets.water);
         let input = &groups.input;
-        if !self.probe_on {
-            let colors = ShadeColors { color, debug, clear };
-            self.shade_pass(encoder, "WaterShadePass::pass", input, colors, water, &self.without_probe, first);
-            return;
-        }
-        let p = &self.with_probe;
         let colors = ShadeColors { color, debug, clear };
-        let marking = depth_attachment(targets.mask, true);
-        self.shade_pass(encoder, "WaterShadePass::pass", input, colors, marking, &p.marking, first);
-        let colors = ShadeColors { color, debug, clear: None };
-        let marked = read_only_depth_attachment(targets.mask);
-        self.shade_pass(encoder, "WaterShadePass::fallback_pass", input, colors, marked, &p.marked, second);
+        match (self.probe_on, targets.hits) {
+            (false, None) => self.shade_pass(encoder, "WaterShadePass::pass", input, colors, water, &[&self.without_probe], first),
+            (false, Some(hits)) => {
+                let split = [&self.split.unmarked, &self.split.marked];
+                self.shade_pass(encoder, "WaterShadePass::pass", input, colors, read_only_depth_attachment(hits), &split, first);
+            }
+            (true, _) => {
+                let p = &self.with_probe;
+                let marking = depth_attachment(targets.mask, true);
+                self.shade_pass(encoder, "WaterShadePass::pass", input, colors, marking, &[&p.marking], first);
+                let colors = ShadeColors { color, debug, clear: None };
+                let marked = read_only_depth_attachment(targets.mask);
+                self.shade_pass(encoder, "WaterShadePass::fallback_pass", input, colors, marked, &[&p.marked], second);
+            }
+        }
     }
 
-    /// One render pass drawing `pipelines` over `colors`, with `input` bound as group 1.
+    /// One render pass drawing each of `pipelines` in turn over `colors`, with `input` bound
+    /// as group 1.
     #[allow(clippy::too_many_arguments)]
     fn shade_pass(
         &self,
@@ -293,7 +340,7 @@ impl WaterShadePass {
         input: &wgpu::BindGroup,
         colors: ShadeColors<'_>,
         depth: Option<wgpu::RenderPassDepthStencilAttachment<'_>>,
-        pipelines: &ShadePipelines,
+        pipelines: &[&ShadePipelines],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let debug = colors.debug.is_some();
@@ -314,7 +361,9 @@ impl WaterShadePass {
         self.rows.scissor(&mut pass);
         pass.set_bind_group(0, &self.uniform_group, &[]);
         pass.set_bind_group(1, input, &[]);
-        pass.set_pipeline(pipelines.get(debug));
-        pass.draw(0..3, 0..1);
+        for pipelines in pipelines {
+            pass.set_pipeline(pipelines.get(debug));
+            pass.draw(0..3, 0..1);
+        }
     }
 }
