@@ -62,7 +62,8 @@ pub struct ProbeViews<'a> {
 pub struct WaterBindings {
     /// World position of the water, w = 1 on water.
     pub surface_position: Target,
-    /// World-space analytic normal of the water.
+    /// World-space analytic normal of the water, where `surface_position` says water (not
+    /// cleared elsewhere).
     pub surface_normal: Target,
     /// The trace's outputs and the depth pyramid.
     pub ssr: SsrTargets,

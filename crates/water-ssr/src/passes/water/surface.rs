@@ -64,7 +64,8 @@ pub struct WaterSurfacePass {
 pub struct SurfaceTargets<'a> {
     /// World position, w = 1 on water ([`POSITION_FORMAT`]); cleared to zero.
     pub position: &'a wgpu::TextureView,
-    /// World normal ([`NORMAL_FORMAT`]); cleared to zero.
+    /// World normal ([`NORMAL_FORMAT`]), written where water was drawn; elsewhere it keeps
+    /// what it held.
     pub normal: &'a wgpu::TextureView,
     /// Depth (`Depth32Float`); cleared to far.
     pub depth: &'a wgpu::TextureView,
@@ -130,7 +131,7 @@ impl WaterSurfacePass {
             normal_module,
             pipelines: (0..=MAX_WAVES).map(|_| None).collect(),
             wave_count: 0,
-            rows: WaterRows { first: 0, size: (0, 0) },
+            rows: WaterRows::default(),
             indices: None,
         }
     }
@@ -248,7 +249,10 @@ impl WaterSurfacePass {
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("WaterSurfacePass::pass"),
-                color_attachments: &[color_attachment(targets.position, clear), color_attachment(&groups.rest.view, clear)],
+                // The undisplaced position is read only where the water's depth was written,
+                // by the fragment that wrote it: no clear (nor for the normal below, which is
+                // read only where the position says water).
+                color_attachments: &[color_attachment(targets.position, clear), color_attachment(&groups.rest.view, None)],
                 depth_stencil_attachment: depth_attachment(targets.depth, true),
                 timestamp_writes: geometry_time,
                 occlusion_query_set: None,
@@ -263,7 +267,7 @@ impl WaterSurfacePass {
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("WaterSurfacePass::normal_pass"),
-            color_attachments: &[color_attachment(targets.normal, clear)],
+            color_attachments: &[color_attachment(targets.normal, None)],
             depth_stencil_attachment: read_only_depth_attachment(targets.depth),
             timestamp_writes: normal_time,
             occlusion_query_set: None,
