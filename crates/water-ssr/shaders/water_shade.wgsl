@@ -239,29 +239,40 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(shade(vec2<i32>(position.xy), surface.xyz).color, 1.0);
 }
 
-// The depth the first shading pass writes into the fallback's mask: the near plane where the
-// probe lookup is wanted, the far plane (the mask's clear) elsewhere.
-fn mask_depth(s: Shaded) -> f32 {
-    return select(1.0, 0.0, s.probe_wanted);
+// With the fallback on, the first shading pass also writes whether the lookup is wanted
+// (r = 1) into an `R8Unorm` target; the second pass marks its mask from it (fs_mark_wanted)
+// and shades the marked pixels again with the lookup (fs_main with PROBE_COMPILED). On
+// llvmpipe every pixel pays for all the code of a shader, taken or not: the lookup on every
+// water pixel doubled the pass. A target rather than the shader's own depth output: that
+// cost a little less (docs/performance.md), but a pass writing depth from its shader cannot
+// reject pixels before shading them, and the first pass is split by the trace's mask
+// (passes/water/shade.rs), which needs that.
+@group(2) @binding(0) var shade_wanted: texture_2d<f32>;
+
+fn wanted_of(s: Shaded) -> vec4<f32> {
+    return vec4<f32>(select(0.0, 1.0, s.probe_wanted), 0.0, 0.0, 0.0);
 }
 
-struct MarkingOutput {
+struct WantingOutput {
     @location(0) color: vec4<f32>,
-    @builtin(frag_depth) mask: f32,
+    @location(1) wanted: vec4<f32>,
 };
 
-// The first pass with the fallback on: the shading without the lookup, marking the mask
-// where it is wanted; a second pass, depth-tested against the mask, shades those pixels
-// again with the lookup (fs_main with PROBE_COMPILED). On llvmpipe every pixel pays for all
-// the code of a shader, taken or not: the lookup on every water pixel doubled the pass. The
-// shader's own depth output costs less than what it replaces, an `R8Unorm` "wanted" target
-// with its clear and a pass reading it to mark the mask (docs/method.md, "The planar
-// fallback").
+// The first pass with the fallback on: the shading without the lookup, and where it is wanted.
 @fragment
-fn fs_main_marking(@builtin(position) position: vec4<f32>) -> MarkingOutput {
+fn fs_main_wanting(@builtin(position) position: vec4<f32>) -> WantingOutput {
     let surface = water_at(position);
     let s = shade(vec2<i32>(position.xy), surface.xyz);
-    return MarkingOutput(vec4<f32>(s.color, 1.0), mask_depth(s));
+    return WantingOutput(vec4<f32>(s.color, 1.0), wanted_of(s));
+}
+
+// Marks the second pass's mask (its pipeline writes the near plane where this does not
+// discard) where the first pass wanted the lookup.
+@fragment
+fn fs_mark_wanted(@builtin(position) position: vec4<f32>) {
+    if textureLoad(shade_wanted, vec2<i32>(position.xy), 0).r < 0.5 {
+        discard;
+    }
 }
 
 struct DebugOutput {
@@ -279,17 +290,17 @@ fn fs_debug(@builtin(position) position: vec4<f32>) -> DebugOutput {
     return DebugOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux);
 }
 
-struct DebugMarkingOutput {
+struct DebugWantingOutput {
     @location(0) color: vec4<f32>,
     @location(1) reflection: vec4<f32>,
     @location(2) aux: vec4<f32>,
-    @builtin(frag_depth) mask: f32,
+    @location(3) wanted: vec4<f32>,
 };
 
-// fs_debug with the fallback on: also marks the mask where the lookup is wanted.
+// fs_debug with the fallback on: also writes where the lookup is wanted.
 @fragment
-fn fs_debug_marking(@builtin(position) position: vec4<f32>) -> DebugMarkingOutput {
+fn fs_debug_wanting(@builtin(position) position: vec4<f32>) -> DebugWantingOutput {
     let surface = water_at(position);
     let s = shade(vec2<i32>(position.xy), surface.xyz);
-    return DebugMarkingOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux, mask_depth(s));
+    return DebugWantingOutput(vec4<f32>(s.color, 1.0), s.reflection, s.aux, wanted_of(s));
 }

@@ -135,12 +135,6 @@ pub(crate) enum Coverage {
     /// Every pixel the scissor rectangle leaves, writing the far plane: a clear of part of a
     /// target.
     Clears,
-    /// Every pixel the scissor rectangle leaves, writing the depth the fragment shader outputs
-    /// (`@builtin(frag_depth)`) wherever it does not discard: a pass that marks a mask from
-    /// its own result while it writes colour. Costlier per pixel than [`Coverage::Marks`],
-    /// cheaper than a separate target and a pass that marks the mask from it (the water
-    /// shading with the planar fallback, docs/performance.md).
-    ShaderDepth,
 }
 
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
@@ -182,7 +176,7 @@ pub(crate) fn fullscreen_pipeline_with(
             Coverage::Unmarked => depth_state(wgpu::CompareFunction::LessEqual, false),
             Coverage::Unmarks => depth_state(wgpu::CompareFunction::Greater, true),
             Coverage::Clears => depth_state(wgpu::CompareFunction::Always, true),
-            Coverage::Marks | Coverage::ShaderDepth => depth_state(wgpu::CompareFunction::Always, true),
+            Coverage::Marks => depth_state(wgpu::CompareFunction::Always, true),
         }),
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: options, targets }),

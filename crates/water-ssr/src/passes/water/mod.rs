@@ -70,6 +70,9 @@ pub struct WaterBindings {
     /// The shading's mask of the pixels that need the probe lookup, with the fallback on
     /// ([`ShadeTargets::mask`]).
     pub shade_mask: Target,
+    /// Where the shading's first pass wants the probe lookup, with the fallback on
+    /// ([`ShadeTargets::wanted`]).
+    pub shade_wanted: Target,
     surface_groups: SurfaceGroups,
     shade_group: shade::ShadeGroups,
     /// Whether the inputs had scene normals (seeing hits from the water needs them).
@@ -165,6 +168,8 @@ impl WaterPass {
         let ssr = self.ssr.targets(device, &ssr_inputs, size);
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let shade_mask = Target::with_usage(device, "WaterBindings::shade_mask", size, DEPTH_FORMAT, attachment);
+        let sampled = attachment | wgpu::TextureUsages::TEXTURE_BINDING;
+        let shade_wanted = Target::with_usage(device, "WaterBindings::shade_wanted", size, shade::WANTED_FORMAT, sampled);
         let shade_group = self.shade.bind(
             device,
             &ShadeInputs {
@@ -181,6 +186,7 @@ impl WaterPass {
                 probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.depth),
                 probe_surface: inputs.probe.map_or(&self.no_probe_surface, |p| p.surface),
                 scene_normal: inputs.scene_normal.unwrap_or(self.ssr.no_normal()),
+                wanted: &shade_wanted.view,
             },
         );
         let surface_groups = self.surface.bind(device, inputs.clip_depth.unwrap_or(&self.no_clip), size);
@@ -189,6 +195,7 @@ impl WaterPass {
             surface_normal,
             ssr,
             shade_mask,
+            shade_wanted,
             surface_groups,
             shade_group,
             scene_normals: inputs.scene_normal.is_some(),
@@ -219,9 +226,15 @@ impl WaterPass {
         let surface =
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
         self.surface.record(encoder, &bindings.surface_groups, &surface, timestamps.surface);
-        let misses = if self.shade.reads_every_hit() { Misses::Cleared } else { Misses::Unwritten };
-        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr, misses);
-        let shade = ShadeTargets { water: targets.depth, mask: &bindings.shade_mask.view, hits: self.ssr.hit_mask(&bindings.ssr) };
+        // The shading reads the hit only where the trace's mask is marked (`hit_mask`), or, at
+        // half resolution, everywhere, where the trace clears it whatever `misses` says.
+        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr, Misses::Unwritten);
+        let shade = ShadeTargets {
+            water: targets.depth,
+            mask: &bindings.shade_mask.view,
+            wanted: &bindings.shade_wanted.view,
+            hits: self.ssr.hit_mask(&bindings.ssr),
+        };
         self.shade.record(encoder, &bindings.shade_group, targets.color, shade, targets.debug, timestamps.shade);
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline_with, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
-    span_two_passes, texture_entry, uniform_buffer, uniform_entry, Coverage, DepthReads, WaterRows,
+    span_two_passes, texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
 };
 use crate::targets::DEBUG_FORMAT;
 use crate::uniforms::{CameraUniform, LightUniform, ProbeUniform, WaterUniform};
@@ -32,11 +32,19 @@ pub struct ShadeInputs<'a> {
     pub probe_surface: &'a wgpu::TextureView,
     /// The scene's normals turned toward the camera (float, xyz), or a zero texel.
     pub scene_normal: &'a wgpu::TextureView,
+    /// [`WANTED_FORMAT`], of the output's size: where the fallback's first pass wanted the
+    /// probe lookup ([`ShadeTargets::wanted`]), read by its second pass.
+    pub wanted: &'a wgpu::TextureView,
 }
 
-/// The shading's bind group over one set of [`ShadeInputs`] (group 1).
+/// Format of the fallback's "lookup wanted" target (r = 1 where wanted).
+pub const WANTED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R8Unorm;
+
+/// The shading's bind groups over one set of [`ShadeInputs`]: group 1, and the wanted
+/// target for the fallback's marking (group 2).
 pub struct ShadeGroups {
     input: wgpu::BindGroup,
+    wanted: wgpu::BindGroup,
 }
 
 /// A shading pass's colour attachments, in the order of its pipelines' targets.
@@ -47,6 +55,8 @@ struct ShadeColors<'a> {
     debug: Option<(&'a wgpu::TextureView, &'a wgpu::TextureView)>,
     /// The debug targets' clear colour; `None` loads them.
     clear: Option<wgpu::Color>,
+    /// The fallback's wanted target, last, cleared, if written.
+    wanted: Option<&'a wgpu::TextureView>,
 }
 
 /// The shading's attachments besides the output and the debug outputs.
@@ -57,10 +67,13 @@ pub struct ShadeTargets<'a> {
     /// A `Depth32Float` target of the output's size, cleared and written: with the fallback,
     /// the water pixels that need the probe lookup.
     pub mask: &'a wgpu::TextureView,
+    /// [`WANTED_FORMAT`], of the output's size, cleared and written with the fallback on:
+    /// where the first pass wants the lookup (bound for reading in [`ShadeInputs::wanted`]).
+    pub wanted: &'a wgpu::TextureView,
     /// The trace's mask (`Depth32Float`, read only), where it holds every pixel whose hit
-    /// texel the trace may have written (marked with the near plane, the rest far): without
-    /// the fallback, the marked pixels are shaded with the hit and the others without reading
-    /// it. `None`: every water pixel reads it.
+    /// texel the trace may have written (marked with the near plane, the rest far): the
+    /// marked pixels are shaded with the hit and the others without reading it (with the
+    /// fallback, in its first pass). `None`: every water pixel reads it.
     pub hits: Option<&'a wgpu::TextureView>,
 }
 
@@ -81,13 +94,14 @@ pub struct WaterShadePass {
     probe: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
     input_layout: wgpu::BindGroupLayout,
+    wanted_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     /// The shading without the planar fallback's lookup, wherever the surface pass drew water.
     without_probe: ShadePipelines,
     /// The same, split by the trace's mask ([`ShadeTargets::hits`]).
     split: SplitPipelines,
-    /// With the fallback on: the first pass marking where the lookup is needed, and the
-    /// second pass shading those pixels with it.
+    /// With the fallback on: the first pass writing where the lookup is needed, and the
+    /// second pass marking those pixels and shading them with it.
     with_probe: ProbePipelines,
     /// Whether this frame's probe uniform turns the fallback on.
     probe_on: bool,
@@ -112,11 +126,17 @@ impl ShadePipelines {
 }
 
 /// The shading with the fallback on: the first pass's shading without the lookup, which also
-/// marks the shading mask ([`ShadeTargets::mask`]) where the lookup is wanted, then the
-/// fallback's pass over the marked pixels (`fs_main_marking` in `water_shade.wgsl`).
+/// writes where the lookup is wanted ([`ShadeTargets::wanted`]), over the water or split by
+/// the trace's mask; then the fallback's pass, which marks the shading mask
+/// ([`ShadeTargets::mask`]) from it and shades the marked pixels again with the lookup
+/// (`fs_main_wanting` and `fs_mark_wanted` in `water_shade.wgsl`).
 struct ProbePipelines {
-    /// The shading without the lookup, writing the mask's depth from the shader.
-    marking: ShadePipelines,
+    /// The shading without the lookup, writing where it is wanted, over the water.
+    wanting: ShadePipelines,
+    /// The same split by the trace's mask.
+    wanting_split: SplitPipelines,
+    /// Marks the mask from the wanted target; writes no colour.
+    mark: ShadePipelines,
     /// The shading with the lookup, on the marked pixels: it replaces the first pass's colour
     /// there.
     marked: ShadePipelines,
@@ -183,6 +203,15 @@ impl WaterShadePass {
             bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout)],
             immediate_size: 0,
         });
+        let wanted_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("WaterShadePass::wanted_layout"),
+            entries: &[texture_entry(0, unfilterable, d2)],
+        });
+        let mark_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("WaterShadePass::mark_pipeline_layout"),
+            bind_group_layouts: &[Some(&uniform_layout), Some(&input_layout), Some(&wanted_layout)],
+            immediate_size: 0,
+        });
         let module = |probe: bool| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(if probe { "WaterShadePass::shader_probe" } else { "WaterShadePass::shader" }),
@@ -192,41 +221,64 @@ impl WaterShadePass {
         let (plain, with_lookup) = (module(false), module(true));
         let main_targets = vec![opaque(output_format)];
         let debug_targets = vec![opaque(output_format), opaque(DEBUG_FORMAT), opaque(DEBUG_FORMAT)];
+        let with_wanted = |targets: &Vec<Option<wgpu::ColorTargetState>>| {
+            let mut targets = targets.clone();
+            targets.push(opaque(WANTED_FORMAT));
+            targets
+        };
         // Every shading entry comes as a pair, into the output and with the debug outputs
         // (`ShadePipelines`), so each pipeline here is built twice.
         type Targets = Vec<Option<wgpu::ColorTargetState>>;
         let pipelines_with = |name: &str,
-                              module: &wgpu::ShaderModule,
+                              (layout, module): (&wgpu::PipelineLayout, &wgpu::ShaderModule),
                               (main_entry, debug_entry): (&str, &str),
                               (main, debug): (Targets, Targets),
                               coverage,
                               constants: &[(&str, f64)]| {
             let label = |suffix: &str| format!("WaterShadePass::{name}{suffix}");
             let build = |label: &str, entry, targets: &Targets| {
-                fullscreen_pipeline_with(device, label, (&layout, module), entry, targets, coverage, constants)
+                fullscreen_pipeline_with(device, label, (layout, module), entry, targets, coverage, constants)
             };
             ShadePipelines {
                 main: build(&label("_pipeline"), main_entry, &main),
                 debug: build(&label("_debug_pipeline"), debug_entry, &debug),
             }
         };
-        let pipelines = |name: &str, module, entries, targets, coverage| pipelines_with(name, module, entries, targets, coverage, &[]);
+        let pipelines =
+            |name: &str, module, entries, targets, coverage| pipelines_with(name, (&layout, module), entries, targets, coverage, &[]);
         let shading = ("fs_main", "fs_debug");
+        let wanting = ("fs_main_wanting", "fs_debug_wanting");
         let colour = (main_targets.clone(), debug_targets.clone());
+        let colour_wanted = (with_wanted(&main_targets), with_wanted(&debug_targets));
         let no_hits = [(SHADE_HITS_OVERRIDE, 0.0)];
+        // Over the trace's mask, so not limited to the water by a depth test: the shader
+        // discards what is not water (the marked pixels are all water).
+        let split = |name: &str, entries, targets: (Targets, Targets)| SplitPipelines {
+            unmarked: pipelines_with(
+                &format!("{name}_unmarked"),
+                (&layout, &plain),
+                entries,
+                targets.clone(),
+                Coverage::Unmarked,
+                &no_hits,
+            ),
+            marked: pipelines(&format!("{name}_traced"), &plain, entries, targets, Coverage::Depth),
+        };
         Self {
             // Shading runs only where the surface pass drew water.
             without_probe: pipelines("plain", &plain, shading, colour.clone(), Coverage::Depth),
-            // Over the trace's mask, so not limited to the water by a depth test: the shader
-            // discards what is not water (the marked pixels are all water).
-            split: SplitPipelines {
-                unmarked: pipelines_with("unmarked", &plain, shading, colour.clone(), Coverage::Unmarked, &no_hits),
-                marked: pipelines("traced", &plain, shading, colour.clone(), Coverage::Depth),
-            },
+            split: split("split", shading, colour.clone()),
             with_probe: ProbePipelines {
-                // Over the mask, which it marks, so not limited to the water by a depth test:
-                // the shader discards what is not water.
-                marking: pipelines("marking", &plain, ("fs_main_marking", "fs_debug_marking"), colour.clone(), Coverage::ShaderDepth),
+                wanting: pipelines("wanting", &plain, wanting, colour_wanted.clone(), Coverage::Depth),
+                wanting_split: split("wanting_split", wanting, colour_wanted),
+                mark: pipelines_with(
+                    "mark",
+                    (&mark_layout, &plain),
+                    ("fs_mark_wanted", "fs_mark_wanted"),
+                    (untouched(&main_targets), untouched(&debug_targets)),
+                    Coverage::Marks,
+                    &[],
+                ),
                 marked: pipelines("marked", &with_lookup, shading, colour, Coverage::Depth),
             },
             probe_on: false,
@@ -238,6 +290,7 @@ impl WaterShadePass {
             probe,
             uniform_group,
             input_layout,
+            wanted_layout,
             sampler: linear_sampler(device, "WaterShadePass::sampler"),
         }
     }
@@ -265,14 +318,12 @@ impl WaterShadePass {
             layout: &self.input_layout,
             entries: &entries,
         });
-        ShadeGroups { input }
-    }
-
-    /// Whether this frame's shading reads the trace's hit on every water pixel, even where
-    /// [`ShadeTargets::hits`] is given (with the fallback on), rather than only where it is
-    /// marked: the trace must then clear the others.
-    pub fn reads_every_hit(&self) -> bool {
-        self.probe_on
+        let wanted = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("WaterShadePass::wanted_group"),
+            layout: &self.wanted_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: view(inputs.wanted) }],
+        });
+        ShadeGroups { input, wanted }
     }
 
     /// Uploads this frame's uniforms; a zeroed `probe` leaves the fallback off.
@@ -295,10 +346,9 @@ impl WaterShadePass {
 
     /// Shades the water over `color` (loaded), where `targets.water` holds water (split by
     /// `targets.hits` where given); with `debug`, also writes the reflection layer and trace
-    /// data (cleared to zero first).
-    /// With the fallback on, the first pass marks `targets.mask` where the lookup is needed
-    /// (instead of testing `targets.water`), and a second pass over the mask shades those
-    /// pixels again with it; the timestamps span both.
+    /// data (cleared to zero first). With the fallback on, the first pass also writes
+    /// `targets.wanted` where the lookup is needed, and a second pass marks `targets.mask`
+    /// from it and shades those pixels again with the lookup; the timestamps span both.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -310,34 +360,38 @@ impl WaterShadePass {
     ) {
         let (first, second) = if self.probe_on { span_two_passes(timestamps) } else { (timestamps, None) };
         let clear = Some(wgpu::Color::TRANSPARENT);
-        let water = read_only_depth_attachment(targets.water);
-        let input = &groups.input;
-        let colors = ShadeColors { color, debug, clear };
-        match (self.probe_on, targets.hits) {
-            (false, None) => self.shade_pass(encoder, "WaterShadePass::pass", input, colors, water, &[&self.without_probe], first),
-            (false, Some(hits)) => {
-                let split = [&self.split.unmarked, &self.split.marked];
-                self.shade_pass(encoder, "WaterShadePass::pass", input, colors, read_only_depth_attachment(hits), &split, first);
+        let wanted = self.probe_on.then_some(targets.wanted);
+        let colors = ShadeColors { color, debug, clear, wanted };
+        let (plain, split) =
+            if self.probe_on { (&self.with_probe.wanting, &self.with_probe.wanting_split) } else { (&self.without_probe, &self.split) };
+        let groups_first = [&groups.input];
+        match targets.hits {
+            None => {
+                let water = read_only_depth_attachment(targets.water);
+                self.shade_pass(encoder, "WaterShadePass::pass", &groups_first, colors, water, &[plain], first);
             }
-            (true, _) => {
-                let p = &self.with_probe;
-                let marking = depth_attachment(targets.mask, true);
-                self.shade_pass(encoder, "WaterShadePass::pass", input, colors, marking, &[&p.marking], first);
-                let colors = ShadeColors { color, debug, clear: None };
-                let marked = read_only_depth_attachment(targets.mask);
-                self.shade_pass(encoder, "WaterShadePass::fallback_pass", input, colors, marked, &[&p.marked], second);
+            Some(hits) => {
+                let mask = read_only_depth_attachment(hits);
+                self.shade_pass(encoder, "WaterShadePass::pass", &groups_first, colors, mask, &[&split.unmarked, &split.marked], first);
             }
+        }
+        if self.probe_on {
+            let p = &self.with_probe;
+            let colors = ShadeColors { color, debug, clear: None, wanted: None };
+            let mask = depth_attachment(targets.mask, true);
+            let groups = [&groups.input, &groups.wanted];
+            self.shade_pass(encoder, "WaterShadePass::fallback_pass", &groups, colors, mask, &[&p.mark, &p.marked], second);
         }
     }
 
-    /// One render pass drawing each of `pipelines` in turn over `colors`, with `input` bound
-    /// as group 1.
+    /// One render pass drawing each of `pipelines` in turn over `colors`, with `groups` bound
+    /// from group 1 on.
     #[allow(clippy::too_many_arguments)]
     fn shade_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         label: &str,
-        input: &wgpu::BindGroup,
+        groups: &[&wgpu::BindGroup],
         colors: ShadeColors<'_>,
         depth: Option<wgpu::RenderPassDepthStencilAttachment<'_>>,
         pipelines: &[&ShadePipelines],
@@ -348,6 +402,9 @@ impl WaterShadePass {
         if let Some((reflection, aux)) = colors.debug {
             attachments.push(color_attachment(reflection, colors.clear));
             attachments.push(color_attachment(aux, colors.clear));
+        }
+        if let Some(wanted) = colors.wanted {
+            attachments.push(color_attachment(wanted, Some(wgpu::Color::TRANSPARENT)));
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(label),
@@ -360,7 +417,9 @@ impl WaterShadePass {
         // Over the frame's size, not the texture's: the output may be a view of part of one.
         self.rows.scissor(&mut pass);
         pass.set_bind_group(0, &self.uniform_group, &[]);
-        pass.set_bind_group(1, input, &[]);
+        for (i, group) in groups.iter().enumerate() {
+            pass.set_bind_group(1 + i as u32, *group, &[]);
+        }
         for pipelines in pipelines {
             pass.set_pipeline(pipelines.get(debug));
             pass.draw(0..3, 0..1);
