@@ -66,6 +66,15 @@ pub const NO_NEIGHBOUR: u32 = u32::MAX;
 /// [`Mesh::triangle_neighbours`] across an edge shared by more than two triangles.
 pub const MANY_NEIGHBOURS: u32 = u32::MAX - 1;
 
+/// One edge of a mesh, its ends welded by position ([`Mesh::welded_edges`]).
+struct WeldedEdge {
+    /// The triangles that use it, each with its corner opposite the edge (0, 1, 2), in index
+    /// order.
+    uses: Vec<(u32, usize)>,
+    /// Both ends weld to one point.
+    degenerate: bool,
+}
+
 impl Mesh {
     /// For each triangle, the triangle across each of its edges, the edge opposite its first,
     /// second and third vertex in turn: [`NO_NEIGHBOUR`] at an open edge, [`MANY_NEIGHBOURS`]
@@ -73,18 +82,9 @@ impl Mesh {
     /// split them at colour, normal and texture seams. The trace's exact test walks the
     /// surface with it (`docs/method.md`, "Exact hits").
     pub fn triangle_neighbours(&self) -> Vec<[u32; 3]> {
-        use std::collections::HashMap;
-        let key = |i: u32| self.vertices.get(i as usize).map(|v| v.position.map(|c| (c * 1e5).round() as i64));
-        let mut edges: HashMap<_, Vec<(u32, usize)>> = HashMap::new();
-        for (t, tri) in self.indices.chunks_exact(3).enumerate() {
-            for k in 0..3 {
-                let (a, b) = (key(tri[(k + 1) % 3]), key(tri[(k + 2) % 3]));
-                edges.entry(if a <= b { (a, b) } else { (b, a) }).or_default().push((t as u32, k));
-            }
-        }
         let mut out = vec![[NO_NEIGHBOUR; 3]; self.triangle_count()];
-        for shared in edges.values() {
-            match shared.as_slice() {
+        for edge in self.welded_edges() {
+            match edge.uses.as_slice() {
                 [_] => {}
                 [(t0, k0), (t1, k1)] => {
                     out[*t0 as usize][*k0] = *t1;
@@ -109,37 +109,52 @@ impl Mesh {
     /// planar probe draws these edges so that such a face still marks the texels it crosses
     /// (`docs/method.md`, "The planar fallback").
     pub fn sharp_edges(&self) -> Vec<u32> {
-        use std::collections::HashMap;
-        let key = |i: u32| self.vertices.get(i as usize).map(|v| v.position.map(|c| (c * 1e5).round() as i64));
         let at = |i: u32| Vec3::from(self.vertices[i as usize].position);
-        // Per welded edge: one pair of its vertex indices and the normals of its faces.
-        let mut edges: HashMap<_, ([u32; 2], Vec<Vec3>)> = HashMap::new();
-        let mut order = Vec::new();
-        for tri in self.indices.chunks_exact(3) {
-            let keys = [key(tri[0]), key(tri[1]), key(tri[2])];
-            if keys.iter().any(Option::is_none) {
-                continue;
-            }
-            let normal = (at(tri[1]) - at(tri[0])).cross(at(tri[2]) - at(tri[0])).normalize_or_zero();
-            for k in 0..3 {
-                let (ka, kb) = (keys[k], keys[(k + 1) % 3]);
-                if ka == kb {
-                    continue;
-                }
-                let id = if ka < kb { (ka, kb) } else { (kb, ka) };
-                let entry = edges.entry(id).or_insert_with(|| {
-                    order.push(id);
-                    ([tri[k], tri[(k + 1) % 3]], Vec::new())
-                });
-                entry.1.push(normal);
-            }
-        }
+        let triangle = |t: u32| &self.indices[3 * t as usize..3 * t as usize + 3];
+        let normal = |t: u32| {
+            let tri = triangle(t);
+            (at(tri[1]) - at(tri[0])).cross(at(tri[2]) - at(tri[0])).normalize_or_zero()
+        };
         let smooth_cos = SHARP_EDGE_DEGREES.to_radians().cos();
-        let sharp = |normals: &[Vec3]| match normals {
-            [a, b] => a.dot(*b).abs() < smooth_cos,
+        let sharp = |edge: &WeldedEdge| match edge.uses.as_slice() {
+            [(a, _), (b, _)] => normal(*a).dot(normal(*b)).abs() < smooth_cos,
             _ => true,
         };
-        order.iter().filter_map(|id| edges.get(id)).filter(|(_, normals)| sharp(normals)).flat_map(|(ends, _)| *ends).collect()
+        self.welded_edges()
+            .into_iter()
+            .filter(|edge| !edge.degenerate && sharp(edge))
+            .flat_map(|edge| {
+                // The ends as the first triangle using the edge lists them.
+                let (t, k) = edge.uses[0];
+                let tri = triangle(t);
+                [tri[(k + 1) % 3], tri[(k + 2) % 3]]
+            })
+            .collect()
+    }
+
+    /// Every edge of the mesh once, its ends welded by position to 10 µm (meshes split
+    /// vertices at colour, normal and texture seams), in the order first met: triangle by
+    /// triangle, the edges opposite the third, first and second corner (the edges from the
+    /// first vertex to the second, the second to the third, the third to the first).
+    /// Triangles with an index past the vertices are left out.
+    fn welded_edges(&self) -> Vec<WeldedEdge> {
+        use std::collections::HashMap;
+        let key = |i: u32| self.vertices.get(i as usize).map(|v| v.position.map(|c| (c * 1e5).round() as i64));
+        let mut slots = HashMap::new();
+        let mut edges: Vec<WeldedEdge> = Vec::new();
+        for (t, tri) in self.indices.chunks_exact(3).enumerate() {
+            let (Some(a), Some(b), Some(c)) = (key(tri[0]), key(tri[1]), key(tri[2])) else { continue };
+            let keys = [a, b, c];
+            for corner in [2, 0, 1] {
+                let (p, q) = (keys[(corner + 1) % 3], keys[(corner + 2) % 3]);
+                let slot = *slots.entry(if p <= q { (p, q) } else { (q, p) }).or_insert_with(|| {
+                    edges.push(WeldedEdge { uses: Vec::new(), degenerate: p == q });
+                    edges.len() - 1
+                });
+                edges[slot].uses.push((t as u32, corner));
+            }
+        }
+        edges
     }
 
     /// Number of triangles.
