@@ -47,7 +47,7 @@
 //!     let bindings = pass.bind(device, &inputs);
 //!     // Every frame:
 //!     let (sun, sky, ssr) = (SunSettings::default(), SkySettings::default(), SsrSettings::default());
-//!     pass.prepare(device, queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr, probe: &ProbeUniform::off(), scene_material: None });
+//!     pass.prepare(device, queue, &bindings, &WaterFrame { camera, size, time, water: &water, sun: &sun, sky: &sky, ssr: &ssr, probe: &ProbeUniform::off(), scene_material: None, scene_far: None });
 //!     let targets = WaterTargets { color: frame, depth: frame_depth, debug: None };
 //!     pass.record(encoder, &bindings, &targets, Default::default());
 //! }

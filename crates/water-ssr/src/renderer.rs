@@ -273,6 +273,7 @@ impl Renderer {
                 ssr: &self.ssr,
                 probe: &probe,
                 scene_material: Some(&scene.material),
+                scene_far: far_view_depth(&frame.camera, model, scene.boat.bounds()),
             },
         );
 
@@ -356,6 +357,15 @@ impl Renderer {
     pub fn has_timestamps(&self) -> bool {
         self.profiler.has_timestamps()
     }
+}
+
+/// The farthest view depth, metres, of a mesh with object-space `bounds` placed by `model`:
+/// that of its box's farthest corner, which bounds every part of it, hidden or not.
+fn far_view_depth(camera: &Camera, model: glam::Mat4, bounds: Option<(glam::Vec3, glam::Vec3)>) -> Option<f32> {
+    let (lo, hi) = bounds?;
+    let to_view = camera.view() * model;
+    let corner = |i: u32| glam::Vec3::select(glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0), hi, lo);
+    (0..8).map(|i| -to_view.transform_point3(corner(i)).z).reduce(f32::max)
 }
 
 fn bind_water(

@@ -208,8 +208,10 @@ pub struct SsrUniform {
     pub distance_fade: f32,
     /// View-space z of the ray where the toward-camera fade starts (1 = off).
     pub camera_fade: f32,
-    /// Padding to 16 bytes; the trace resolution is the pipeline's entry point.
-    pub _pad: u32,
+    /// The farthest view depth, metres, of anything the scene's depth may hold, its hidden
+    /// parts included (set per frame by the trace pass from [`crate::passes::WaterFrame::scene_far`];
+    /// 0 = unknown). The trace resolution is the pipeline's entry point.
+    pub scene_far: f32,
 }
 
 impl From<&SsrSettings> for SsrUniform {
@@ -239,7 +241,7 @@ impl From<&SsrSettings> for SsrUniform {
             edge_fade: v.edge_fade,
             distance_fade: v.distance_fade,
             camera_fade: v.camera_fade,
-            _pad: 0,
+            scene_far: 0.0,
         }
     }
 }

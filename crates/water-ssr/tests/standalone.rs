@@ -148,6 +148,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
             ssr: &ssr,
             probe: &water_ssr::uniforms::ProbeUniform::off(),
             scene_material: None,
+            scene_far: None,
         },
     );
     let mut encoder = ctx.device.create_command_encoder(&Default::default());

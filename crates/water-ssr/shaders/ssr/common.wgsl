@@ -24,7 +24,8 @@ struct Ssr {
     edge_fade: f32,
     distance_fade: f32,
     camera_fade: f32,
-    _pad: u32,
+    // The farthest view depth of anything drawn, hidden parts included; 0 = unknown.
+    scene_far: f32,
 };
 
 @group(0) @binding(0) var<uniform> camera: Camera;

@@ -516,10 +516,22 @@ impl SsrPass {
     }
 
     /// Uploads this frame's camera (for the targets' size) and settings (validated by the
-    /// caller); the passes are scissored to `rows`.
-    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &CameraUniform, targets: &SsrTargets, settings: &SsrSettings, rows: WaterRows) {
+    /// caller), with the scene's far bound if known ([`crate::passes::WaterFrame::scene_far`]);
+    /// the passes are scissored to `rows`.
+    pub fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        camera: &CameraUniform,
+        targets: &SsrTargets,
+        (settings, scene_far): (&SsrSettings, Option<f32>),
+        rows: WaterRows,
+    ) {
         queue.write_buffer(&self.camera, 0, bytemuck::bytes_of(camera));
-        let uniform = SsrUniform { pyramid_levels: targets.pyramid.as_ref().map_or(0, DepthPyramid::levels), ..SsrUniform::from(settings) };
+        let uniform = SsrUniform {
+            pyramid_levels: targets.pyramid.as_ref().map_or(0, DepthPyramid::levels),
+            scene_far: scene_far.filter(|d| d.is_finite() && *d > 0.0).unwrap_or(0.0),
+            ..SsrUniform::from(settings)
+        };
         queue.write_buffer(&self.settings, 0, bytemuck::bytes_of(&uniform));
         self.method = settings.method;
         self.resolution = settings.resolution;

@@ -123,6 +123,12 @@ pub struct WaterFrame<'a> {
     /// [`SsrSettings::reshade`], each hit is seen from the water point instead
     /// (`docs/method.md`, "Hits seen from the water"); `None`: the hits keep the camera's colour.
     pub scene_material: Option<&'a BoatMaterial>,
+    /// The farthest view depth, metres along the camera's view axis, of anything
+    /// [`WaterInputs::scene_depth`] may hold, its hidden parts included (from the scene's
+    /// bounding box, say): Hi-Z then skips the rays that start beyond it (by more than the
+    /// thickness) and go away from the eye, which can meet nothing (`docs/method.md`, "Hi-Z").
+    /// `None`: no bound, every ray is classified as before.
+    pub scene_far: Option<f32>,
 }
 
 /// Water mesh, Gerstner displacement, SSR and shading.
@@ -182,9 +188,7 @@ impl WaterPass {
                 environment: inputs.environment,
                 // Without a probe: a transparent texel and the far-plane depth ("nothing"); the
                 // lookup that would read the surface depth does not run.
-                probe_color: inputs.probe.map_or(&self.no_probe, |p| p.color),
-                probe_depth: inputs.probe.map_or(&self.no_clip, |p| p.depth),
-                probe_surface: inputs.probe.map_or(&self.no_probe_surface, |p| p.surface),
+                probe: inputs.probe.unwrap_or(ProbeViews { color: &self.no_probe, depth: &self.no_clip, surface: &self.no_probe_surface }),
                 scene_normal: inputs.scene_normal.unwrap_or(self.ssr.no_normal()),
                 wanted: &shade_wanted.view,
             },
@@ -211,7 +215,7 @@ impl WaterPass {
         let mesh = MeshView::new(frame.water, frame.camera, frame.size);
         let rows = WaterRows { first: frame.camera.first_row_below(frame.water.highest_level(), frame.size), size: frame.size };
         self.surface.prepare(device, queue, (&camera, &water), &mesh, rows);
-        self.ssr.prepare(queue, &camera, &bindings.ssr, frame.ssr, rows);
+        self.ssr.prepare(queue, &camera, &bindings.ssr, (frame.ssr, frame.scene_far), rows);
         self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe, rows);
     }
 

@@ -1,6 +1,7 @@
 //! The water's colour: a full-screen pass over the water pixels combining Blinn-Phong, the
 //! traced reflection and the sky (`docs/method.md`, "Shading").
 
+use super::ProbeViews;
 use crate::passes::{
     color_attachment, depth_attachment, fullscreen_pipeline_with, linear_sampler, opaque, read_only_depth_attachment, sampler_entry,
     span_two_passes, texture_entry, uniform_buffer, uniform_entry, untouched, Coverage, DepthReads, WaterRows,
@@ -24,12 +25,8 @@ pub struct ShadeInputs<'a> {
     pub scene_depth: &'a wgpu::TextureView,
     /// Environment cube for what SSR cannot see.
     pub environment: &'a wgpu::TextureView,
-    /// The planar probe's colour (premultiplied, filterable float) and depth.
-    pub probe_color: &'a wgpu::TextureView,
-    /// The planar probe's depth, `Depth32Float`.
-    pub probe_depth: &'a wgpu::TextureView,
-    /// The planar probe's surface depth ([`crate::passes::planar::PROBE_SURFACE_FORMAT`]).
-    pub probe_surface: &'a wgpu::TextureView,
+    /// The planar probe's colour, depth and faces' depth, or stand-ins for none.
+    pub probe: ProbeViews<'a>,
     /// The scene's normals turned toward the camera (float, xyz), or a zero texel.
     pub scene_normal: &'a wgpu::TextureView,
     /// [`WANTED_FORMAT`], of the output's size: where the fallback's first pass wanted the
@@ -307,10 +304,10 @@ impl WaterShadePass {
             wgpu::BindGroupEntry { binding: 5, resource: view(inputs.scene_depth) },
             wgpu::BindGroupEntry { binding: 6, resource: view(inputs.environment) },
             wgpu::BindGroupEntry { binding: 7, resource: wgpu::BindingResource::Sampler(&self.sampler) },
-            wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe_color) },
-            wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe_depth) },
+            wgpu::BindGroupEntry { binding: 8, resource: view(inputs.probe.color) },
+            wgpu::BindGroupEntry { binding: 9, resource: view(inputs.probe.depth) },
             wgpu::BindGroupEntry { binding: 10, resource: view(inputs.scene_normal) },
-            wgpu::BindGroupEntry { binding: 12, resource: view(inputs.probe_surface) },
+            wgpu::BindGroupEntry { binding: 12, resource: view(inputs.probe.surface) },
         ];
         entries.extend(self.depth.group_entry());
         let input = device.create_bind_group(&wgpu::BindGroupDescriptor {
