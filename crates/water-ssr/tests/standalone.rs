@@ -106,18 +106,31 @@ fn blue_cube(ctx: &water_ssr::GpuContext) -> wgpu::TextureView {
     texture.create_view(&wgpu::TextureViewDescriptor { dimension: Some(wgpu::TextureViewDimension::Cube), ..Default::default() })
 }
 
-#[test]
-fn water_pass_reflects_any_scene_it_is_given() {
-    let ctx = common::context();
-    let camera = Camera { eye: Vec3::new(0.0, 1.5, 8.0), target: Vec3::new(0.0, 0.8, 0.0), ..Camera::default() };
+/// What one frame of the water over the wall left: the final image, and the reflection layer
+/// and trace data when `debug`.
+struct WallFrame {
+    image: water_ssr::readback::Image<u8>,
+    debug: Option<(water_ssr::readback::Image<f32>, water_ssr::readback::Image<f32>)>,
+}
+
+/// The water's frame over the magenta wall, seen by `camera`, with the scene's far bound
+/// `scene_far`.
+fn water_over_the_wall(ctx: &water_ssr::GpuContext, camera: &Camera, scene_far: Option<f32>, debug: bool) -> WallFrame {
     let (scene_color, scene_depth) = (
         Target::new(&ctx.device, "standalone::color", SIZE, SCENE_COLOR_FORMAT),
         Target::new(&ctx.device, "standalone::depth", SIZE, DEPTH_FORMAT),
     );
-    draw_wall(&ctx, &camera, &scene_color, &scene_depth);
-    let sky = blue_cube(&ctx);
+    draw_wall(ctx, camera, &scene_color, &scene_depth);
+    let sky = blue_cube(ctx);
     let frame = Target::new(&ctx.device, "standalone::frame", SIZE, OFFSCREEN_FORMAT);
     let frame_depth = Target::new(&ctx.device, "standalone::frame_depth", SIZE, DEPTH_FORMAT);
+    let debug_format = water_ssr::targets::DEBUG_FORMAT;
+    let debug_targets = debug.then(|| {
+        (
+            Target::new(&ctx.device, "standalone::reflection", SIZE, debug_format),
+            Target::new(&ctx.device, "standalone::aux", SIZE, debug_format),
+        )
+    });
 
     // The constant reflectivity: the colours checked below are the wall's times 0.8.
     let water = WaterSettings { fresnel: false, ..WaterSettings::default() }.flat();
@@ -139,7 +152,7 @@ fn water_pass_reflects_any_scene_it_is_given() {
         &ctx.queue,
         &bindings,
         &WaterFrame {
-            camera: &camera,
+            camera,
             size: SIZE,
             time: 0.0,
             water: &water,
@@ -148,14 +161,30 @@ fn water_pass_reflects_any_scene_it_is_given() {
             ssr: &ssr,
             probe: &water_ssr::uniforms::ProbeUniform::off(),
             scene_material: None,
-            scene_far: None,
+            scene_far,
         },
     );
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    pass.record(&mut encoder, &bindings, &WaterTargets { color: &frame.view, depth: &frame_depth.view, debug: None }, Default::default());
+    let debug_views = debug_targets.as_ref().map(|(r, a)| (&r.view, &a.view));
+    pass.record(
+        &mut encoder,
+        &bindings,
+        &WaterTargets { color: &frame.view, depth: &frame_depth.view, debug: debug_views },
+        Default::default(),
+    );
     ctx.queue.submit([encoder.finish()]);
+    let read = |t: &Target| water_ssr::readback::read_rgba16f(&ctx.device, &ctx.queue, &t.texture).unwrap();
+    WallFrame {
+        image: water_ssr::readback::read_rgba8(&ctx.device, &ctx.queue, &frame.texture).unwrap(),
+        debug: debug_targets.as_ref().map(|(r, a)| (read(r), read(a))),
+    }
+}
 
-    let image = water_ssr::readback::read_rgba8(&ctx.device, &ctx.queue, &frame.texture).unwrap();
+#[test]
+fn water_pass_reflects_any_scene_it_is_given() {
+    let ctx = common::context();
+    let camera = Camera { eye: Vec3::new(0.0, 1.5, 8.0), target: Vec3::new(0.0, 0.8, 0.0), ..Camera::default() };
+    let image = water_over_the_wall(&ctx, &camera, None, false).image;
     // The wall's base projects above the image centre; its mirror image lies just below the
     // waterline, in the middle columns. The outer columns see no wall, only sky.
     let (cx, y) = (SIZE.0 / 2, SIZE.1 * 3 / 4);
@@ -163,5 +192,37 @@ fn water_pass_reflects_any_scene_it_is_given() {
     let sky_only = image.pixel(4, y);
     assert!(mirrored[0] > mirrored[1] + 60 && mirrored[2] > mirrored[1] + 60, "wall reflected as magenta: {mirrored:?}");
     assert!(sky_only[2] > sky_only[0] + 40, "sky reflected as blue beside the wall: {sky_only:?}");
+    common::assert_clean(&ctx);
+}
+
+/// With the scene's far bound given, Hi-Z skips the rays that start beyond it going away
+/// (`WaterFrame::scene_far`): the same reflection everywhere, fewer depth fetches. Seen from
+/// above, the water beyond the wall is visible, and its rays climb the screen through the
+/// wall's rectangle, behind it.
+#[test]
+fn a_far_bound_skips_rays_beyond_the_scene_and_changes_no_reflection() {
+    let ctx = common::context();
+    let camera = Camera { eye: Vec3::new(0.5, 7.0, 9.0), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
+    let view = camera.view();
+    let corners = [(-2.0, 0.0), (2.0, 0.0), (2.0, 3.0), (-2.0, 3.0)];
+    let far = corners.iter().map(|&(x, y)| -view.transform_point3(Vec3::new(x, y, 0.0)).z).fold(0.0, f32::max);
+    let unbounded = water_over_the_wall(&ctx, &camera, None, true).debug.unwrap();
+    let bounded = water_over_the_wall(&ctx, &camera, Some(far), true).debug.unwrap();
+    let fetches = |aux: &water_ssr::readback::Image<f32>| {
+        (0..SIZE.1).flat_map(|y| (0..SIZE.0).map(move |x| (x, y))).map(|(x, y)| aux.pixel(x, y)[2]).sum::<f32>()
+    };
+    let mut hits = 0;
+    for y in 0..SIZE.1 {
+        for x in 0..SIZE.0 {
+            let (a, b) = (unbounded.0.pixel(x, y), bounded.0.pixel(x, y));
+            assert_eq!(a, b, "reflection at ({x}, {y})");
+            assert_eq!(unbounded.1.pixel(x, y)[1], bounded.1.pixel(x, y)[1], "hit distance at ({x}, {y})");
+            hits += usize::from(a[3] > 0.0);
+        }
+    }
+    let (before, after) = (fetches(&unbounded.1), fetches(&bounded.1));
+    assert!(hits > 100, "the wall is reflected: {hits} pixels");
+    // Without the bound's effect the two frames read the same texels, exactly.
+    assert!(after < before, "fetches with the bound {after}, without {before}");
     common::assert_clean(&ctx);
 }
