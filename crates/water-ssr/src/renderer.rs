@@ -244,6 +244,8 @@ impl Renderer {
         let light = LightUniform::new(&scene.sun, &scene.sky);
         let mesh = MeshView::new(&scene.water, &frame.camera, (w, h));
         let model = scene.boat_transform_on(frame.time, &|xz| mesh.cell_at(xz));
+        // Object space, once a frame: the probe's frustum and the trace's far bound both need it.
+        let bounds = scene.boat.bounds();
         self.boat.prepare(&self.queue, &camera, &light, &BoatUniform::new(model, &frame.camera, &scene.material, None));
         self.sky.prepare(&self.queue, &camera);
         let probe = self.probe.prepare(
@@ -252,7 +254,7 @@ impl Renderer {
                 camera: &frame.camera,
                 size: (w, h),
                 model,
-                bounds: scene.boat.bounds(),
+                bounds,
                 material: &scene.material,
                 light: &light,
                 ssr: &self.ssr,
@@ -273,7 +275,7 @@ impl Renderer {
                 ssr: &self.ssr,
                 probe: &probe,
                 scene_material: Some(&scene.material),
-                scene_far: far_view_depth(&frame.camera, model, scene.boat.bounds()),
+                scene_far: far_view_depth(&frame.camera, model, bounds),
             },
         );
 

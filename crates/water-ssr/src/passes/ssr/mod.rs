@@ -330,8 +330,12 @@ impl SsrPass {
     /// `None` at half resolution, where the retrace narrows the mask to the pixels it traced
     /// again.
     pub fn hit_mask<'a>(&self, targets: &'a SsrTargets) -> Option<&'a wgpu::TextureView> {
-        let half = self.resolution == TraceResolution::Half && self.pipelines.get(self.method).is_some();
-        (!half).then_some(&targets.trace_mask.view)
+        (!self.traces_at_half()).then_some(&targets.trace_mask.view)
+    }
+
+    /// Whether [`Self::record`] traces at half resolution: set so and able to trace at all.
+    fn traces_at_half(&self) -> bool {
+        self.resolution == TraceResolution::Half && self.pipelines.get(self.method).is_some()
     }
 
     /// The zero normal texel bound where a scene gives no normals (nothing is refused as a
@@ -585,7 +589,7 @@ impl SsrPass {
             }
         }
         let pipelines = self.pipelines.get(self.method);
-        let half = self.hit_mask(targets).is_none();
+        let half = self.traces_at_half();
         let clear = Some(wgpu::Color::TRANSPARENT);
         let (hit, fetches) = if half { (&targets.half.hit, &targets.half.fetches) } else { (&targets.hit, &targets.fetches) };
         let hit_clear = if half || misses == Misses::Cleared { clear } else { None };
