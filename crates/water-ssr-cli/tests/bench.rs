@@ -1,6 +1,7 @@
 //! `water-ssr bench` end to end, small: every field of the JSON exists, is finite and is
 //! positive (or, for a pass, not negative), the passes fit inside the frame they are part
-//! of, and the trace ratios are against the linear march of the same run.
+//! of and with the time between them add up to it, and the trace ratios are against the
+//! linear march of the same run.
 
 use std::path::Path;
 use std::process::Command;
@@ -86,6 +87,12 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
         }
         let frame = r["frame"]["mean"].as_f64().unwrap();
         assert!(sum <= frame * (1.0 + 1e-9), "{m}: the passes ({sum:.3} ms) add up to more than the frame ({frame:.3} ms)");
+        // Per frame the frame less its passes: what they leave out, never negative, and with
+        // the passes the whole frame.
+        let between = &r["between_passes"];
+        let (b_min, b_mean) = (between["min"].as_f64().unwrap(), between["mean"].as_f64().unwrap());
+        assert!(b_min >= -1e-9 * frame, "{m} {res}: between passes min {b_min}");
+        assert!((sum + b_mean - frame).abs() <= 1e-6 * frame, "{m} {res}: passes {sum} + between {b_mean} != frame {frame}");
         let ratio = r["trace_vs_linear"].as_f64().unwrap();
         assert!(ratio.is_finite() && ratio > 0.0, "{m}: trace_vs_linear {ratio}");
         if m == "linear" && res == "full" {

@@ -134,6 +134,11 @@ pub struct Run {
     pub frame: Stats,
     /// Each pass, by name (empty without timestamps).
     pub passes: BTreeMap<&'static str, Stats>,
+    /// Per frame, the frame less the sum of its passes: the time between and around the
+    /// timed passes (`None` without timestamps). On lavapipe mostly one gap before the
+    /// first compute pass, most likely render work its passes' end timestamps did not cover
+    /// (`docs/performance.md`, "What the per-pass times leave out").
+    pub between_passes: Option<Stats>,
     /// Mean depth (or pyramid) fetches per visible water pixel.
     pub fetches_mean: f64,
     /// 99th percentile of the fetches per visible water pixel.
@@ -266,6 +271,7 @@ struct Timed {
     renderer: Renderer,
     frames: Vec<f64>,
     passes: BTreeMap<&'static str, Vec<f64>>,
+    between: Vec<f64>,
     timeline: Vec<water_ssr::PassTimings>,
 }
 
@@ -279,7 +285,7 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
     let mut timed = Vec::with_capacity(configs.len());
     for c in configs {
         let renderer = Renderer::new(ctx, config, job.scene.clone(), c.settings.clone()).with_context(|| c.describe(job.size))?;
-        timed.push(Timed { renderer, frames: Vec::new(), passes: BTreeMap::new(), timeline: Vec::new() });
+        timed.push(Timed { renderer, frames: Vec::new(), passes: BTreeMap::new(), between: Vec::new(), timeline: Vec::new() });
     }
     let target = Offscreen::new(&ctx.device, job.size)?;
     for i in 0..job.warmup + job.frames {
@@ -294,6 +300,7 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
             match timings {
                 Some(timings) => {
                     t.frames.push(timings.span_ms);
+                    t.between.push(timings.span_ms - timings.total_ms());
                     for &(name, ms) in &timings.passes {
                         t.passes.entry(name).or_default().push(ms);
                     }
@@ -320,6 +327,7 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
             default: c.default,
             frame: Stats::of(&t.frames),
             passes: t.passes.into_iter().map(|(name, v)| (name, Stats::of(&v))).collect(),
+            between_passes: (!t.between.is_empty()).then(|| Stats::of(&t.between)),
             fetches_mean,
             fetches_p99,
             trace_vs_linear: None,
@@ -361,16 +369,17 @@ fn fill_ratios(runs: &mut [Run]) {
 pub fn table(runs: &[Run]) -> String {
     use std::fmt::Write;
     let mut s = String::from(
-        "| method | size | trace res | fallback | frame mean | median | mode | p99 | min | max | stddev | trace mean | trace vs linear | fetches mean | fetches p99 |\n\
-         |---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| method | size | trace res | fallback | frame mean | median | mode | p99 | min | max | stddev | trace mean | trace vs linear | between passes | fetches mean | fetches p99 |\n\
+         |---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in runs {
         let f = &r.frame;
         let trace = r.passes.get(FramePass::Trace.name()).map_or("-".to_owned(), |t| format!("{:.3}", t.mean));
         let ratio = r.trace_vs_linear.map_or("-".to_owned(), |x| format!("{x:.2}x"));
+        let between = r.between_passes.as_ref().map_or("-".to_owned(), |b| format!("{:.3}", b.mean));
         let _ = writeln!(
             s,
-            "| {} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {trace} | {ratio} | {:.1} | {:.0} |",
+            "| {} | {}x{} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {trace} | {ratio} | {between} | {:.1} | {:.0} |",
             r.method,
             r.width,
             r.height,
@@ -387,7 +396,7 @@ pub fn table(runs: &[Run]) -> String {
             r.fetches_p99
         );
     }
-    s += "\nms of GPU time per frame; passes: ";
+    s += "\nms of GPU time per frame; between passes: the frame less its passes' sum (mean); passes: ";
     if let Some(r) = runs.first() {
         s += &r.passes.keys().copied().collect::<Vec<_>>().join(", ");
     }

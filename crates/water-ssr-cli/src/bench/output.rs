@@ -149,6 +149,7 @@ mod tests {
             default: method == "hiz",
             frame: Stats::of(&[median]),
             passes: Default::default(),
+            between_passes: None,
             fetches_mean: 1.0,
             fetches_p99: 2.0,
             trace_vs_linear: None,
