@@ -93,10 +93,8 @@ pub struct WaterShadePass {
     input_layout: wgpu::BindGroupLayout,
     wanted_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
-    /// The shading without the planar fallback's lookup, wherever the surface pass drew water.
-    without_probe: ShadePipelines,
-    /// The same, split by the trace's mask ([`ShadeTargets::hits`]).
-    split: SplitPipelines,
+    /// The shading without the planar fallback's lookup.
+    without_probe: FirstPassPipelines,
     /// With the fallback on: the first pass writing where the lookup is needed, and the
     /// second pass marking those pixels and shading them with it.
     with_probe: ProbePipelines,
@@ -122,16 +120,23 @@ impl ShadePipelines {
     }
 }
 
+/// The first shading pass's pipelines, one set or the other by whether the trace gives a
+/// mask ([`ShadeTargets::hits`]).
+struct FirstPassPipelines {
+    /// Wherever the surface pass drew water (no mask: the trace at half resolution).
+    whole: ShadePipelines,
+    /// Split by the trace's mask.
+    split: SplitPipelines,
+}
+
 /// The shading with the fallback on: the first pass's shading without the lookup, which also
 /// writes where the lookup is wanted ([`ShadeTargets::wanted`]), over the water or split by
 /// the trace's mask; then the fallback's pass, which marks the shading mask
 /// ([`ShadeTargets::mask`]) from it and shades the marked pixels again with the lookup
 /// (`fs_main_wanting` and `fs_mark_wanted` in `water_shade.wgsl`).
 struct ProbePipelines {
-    /// The shading without the lookup, writing where it is wanted, over the water.
-    wanting: ShadePipelines,
-    /// The same split by the trace's mask.
-    wanting_split: SplitPipelines,
+    /// The shading without the lookup, writing where it is wanted.
+    wanting: FirstPassPipelines,
     /// Marks the mask from the wanted target; writes no colour.
     mark: ShadePipelines,
     /// The shading with the lookup, on the marked pixels: it replaces the first pass's colour
@@ -263,11 +268,15 @@ impl WaterShadePass {
         };
         Self {
             // Shading runs only where the surface pass drew water.
-            without_probe: pipelines("plain", &plain, shading, colour.clone(), Coverage::Depth),
-            split: split("split", shading, colour.clone()),
+            without_probe: FirstPassPipelines {
+                whole: pipelines("plain", &plain, shading, colour.clone(), Coverage::Depth),
+                split: split("split", shading, colour.clone()),
+            },
             with_probe: ProbePipelines {
-                wanting: pipelines("wanting", &plain, wanting, colour_wanted.clone(), Coverage::Depth),
-                wanting_split: split("wanting_split", wanting, colour_wanted),
+                wanting: FirstPassPipelines {
+                    whole: pipelines("wanting", &plain, wanting, colour_wanted.clone(), Coverage::Depth),
+                    split: split("wanting_split", wanting, colour_wanted),
+                },
                 mark: pipelines_with(
                     "mark",
                     (&mark_layout, &plain),
@@ -359,16 +368,16 @@ impl WaterShadePass {
         let clear = Some(wgpu::Color::TRANSPARENT);
         let wanted = self.probe_on.then_some(targets.wanted);
         let colors = ShadeColors { color, debug, clear, wanted };
-        let (plain, split) =
-            if self.probe_on { (&self.with_probe.wanting, &self.with_probe.wanting_split) } else { (&self.without_probe, &self.split) };
+        let first_pass = if self.probe_on { &self.with_probe.wanting } else { &self.without_probe };
         let groups_first = [&groups.input];
         match targets.hits {
             None => {
                 let water = read_only_depth_attachment(targets.water);
-                self.shade_pass(encoder, "WaterShadePass::pass", &groups_first, colors, water, &[plain], first);
+                self.shade_pass(encoder, "WaterShadePass::pass", &groups_first, colors, water, &[&first_pass.whole], first);
             }
             Some(hits) => {
                 let mask = read_only_depth_attachment(hits);
+                let split = &first_pass.split;
                 self.shade_pass(encoder, "WaterShadePass::pass", &groups_first, colors, mask, &[&split.unmarked, &split.marked], first);
             }
         }
