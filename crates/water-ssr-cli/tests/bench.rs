@@ -87,8 +87,9 @@ fn bench_smoke_every_method_and_trace_resolution_at_160x90() {
         }
         let frame = r["frame"]["mean"].as_f64().unwrap();
         assert!(sum <= frame * (1.0 + 1e-9), "{m}: the passes ({sum:.3} ms) add up to more than the frame ({frame:.3} ms)");
-        // Per frame the frame less its passes: what they leave out, never negative, and with
-        // the passes the whole frame.
+        // Per frame the frame less its passes: never negative (a pass outside its frame's span,
+        // or passes overlapping, would make it so), and over the same frames as the passes and
+        // the frame (its mean with theirs makes the frame's).
         let between = &r["between_passes"];
         let (b_min, b_mean) = (between["min"].as_f64().unwrap(), between["mean"].as_f64().unwrap());
         assert!(b_min >= -1e-9 * frame, "{m} {res}: between passes min {b_min}");

@@ -271,7 +271,6 @@ struct Timed {
     renderer: Renderer,
     frames: Vec<f64>,
     passes: BTreeMap<&'static str, Vec<f64>>,
-    between: Vec<f64>,
     timeline: Vec<water_ssr::PassTimings>,
 }
 
@@ -285,7 +284,7 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
     let mut timed = Vec::with_capacity(configs.len());
     for c in configs {
         let renderer = Renderer::new(ctx, config, job.scene.clone(), c.settings.clone()).with_context(|| c.describe(job.size))?;
-        timed.push(Timed { renderer, frames: Vec::new(), passes: BTreeMap::new(), between: Vec::new(), timeline: Vec::new() });
+        timed.push(Timed { renderer, frames: Vec::new(), passes: BTreeMap::new(), timeline: Vec::new() });
     }
     let target = Offscreen::new(&ctx.device, job.size)?;
     for i in 0..job.warmup + job.frames {
@@ -300,7 +299,6 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
             match timings {
                 Some(timings) => {
                     t.frames.push(timings.span_ms);
-                    t.between.push(timings.span_ms - timings.total_ms());
                     for &(name, ms) in &timings.passes {
                         t.passes.entry(name).or_default().push(ms);
                     }
@@ -327,7 +325,7 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
             default: c.default,
             frame: Stats::of(&t.frames),
             passes: t.passes.into_iter().map(|(name, v)| (name, Stats::of(&v))).collect(),
-            between_passes: (!t.between.is_empty()).then(|| Stats::of(&t.between)),
+            between_passes: between_passes(&t.timeline),
             fetches_mean,
             fetches_p99,
             trace_vs_linear: None,
@@ -335,6 +333,12 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
         });
     }
     Ok(runs)
+}
+
+/// Per timed frame, its span less its passes' sum; `None` without timestamps.
+fn between_passes(timeline: &[water_ssr::PassTimings]) -> Option<Stats> {
+    let between: Vec<f64> = timeline.iter().map(|t| t.span_ms - t.total_ms()).collect();
+    (!between.is_empty()).then(|| Stats::of(&between))
 }
 
 /// Fetches per visible water pixel, from one frame with the trace data read back.
