@@ -135,6 +135,53 @@ fn bench_times_the_planar_probe_pass() {
     assert!(stderr.contains("--fallback") && stderr.contains("`mirror`") && stderr.contains("planar"), "{stderr}");
 }
 
+/// `--lockstep`: one line on stdin lets one round render, and each round is one JSON line on
+/// stdout naming every configuration's frame and passes; stdin ending early is an error that
+/// says so.
+#[test]
+fn lockstep_renders_a_round_per_line_and_reports_each() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli_bench_lockstep");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let lines = |n: usize| {
+        let path = dir.join(format!("go{n}.txt"));
+        std::fs::write(&path, "go\n".repeat(n)).unwrap();
+        std::fs::File::open(path).unwrap()
+    };
+    #[rustfmt::skip]
+    let args = ["bench", "--lockstep", "--frames", "2", "--warmup", "1", "--width", "160", "--height", "90", "--method", "hiz,dda"];
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));
+    let out = water_ssr_test_support::child::run_clean("bench --lockstep", cmd.args(args).stdin(lines(3)));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rounds: Vec<Value> = stdout.lines().filter(|l| l.starts_with('{')).map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(rounds.len(), 3, "one line per round, warm-up included: {stdout}");
+    for (i, round) in rounds.iter().enumerate() {
+        assert_eq!(round["round"].as_u64(), Some(i as u64), "{round}");
+        assert_eq!(round["warmup"].as_bool(), Some(i == 0), "{round}");
+        let frames = round["frames"].as_array().unwrap();
+        let methods: Vec<&str> = frames.iter().map(|f| f["method"].as_str().unwrap()).collect();
+        assert_eq!(methods, ["hiz", "dda"], "every configuration, in --method's order: {round}");
+        for f in frames {
+            let frame = f["frame"].as_f64().unwrap();
+            assert!(frame.is_finite() && frame > 0.0, "{f}");
+            assert_eq!((f["width"].as_u64(), f["trace_res"].as_str(), f["fallback"].as_str()), (Some(160), Some("full"), Some("none")));
+            let sum: f64 = f["passes"].as_object().unwrap().values().map(|v| v.as_f64().unwrap()).sum();
+            match f["between_passes"].as_f64() {
+                Some(between) => assert!((sum + between - frame).abs() <= 1e-6 * frame, "passes and between make the frame: {f}"),
+                None => assert_eq!(sum, 0.0, "no pass times without timestamps: {f}"),
+            }
+        }
+    }
+    assert!(stdout.contains("| hiz | 160x90 | full |"), "the table still follows: {stdout}");
+
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));
+    let out = cmd.args(args).stdin(lines(2)).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "two lines for three rounds: {stderr}");
+    assert!(stderr.contains("--lockstep") && stderr.contains("round 3 of 3"), "{stderr}");
+}
+
 #[test]
 fn bad_sizes_methods_trace_resolutions_and_plot_paths_are_usage_errors() {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_water-ssr"));

@@ -65,6 +65,13 @@ pub struct BenchArgs {
     /// Overwrite --json, --trace and --plot files that exist.
     #[arg(long)]
     pub force: bool,
+    /// Let another program pace the frames: before each round of frames (one frame of every
+    /// configuration, warm-up included) read one line from standard input, and after each
+    /// frame print one JSON line on standard output. `scripts/ab-bench.py` runs two builds
+    /// this way, frame by frame against each other, so that the machine's drift falls on
+    /// both alike.
+    #[arg(long)]
+    pub lockstep: bool,
     #[command(flatten)]
     pub scene: SceneArgs,
     #[command(flatten)]
@@ -208,7 +215,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             }
         }
         progress.set_message(format!("{}x{}: {} configurations, interleaved", size.0, size.1, configs.len()));
-        let job = Job { ctx: &ctx, scene: &scene, camera, size, frames: a.frames, warmup: a.warmup };
+        let job = Job { ctx: &ctx, scene: &scene, camera, size, frames: a.frames, warmup: a.warmup, lockstep: a.lockstep };
         runs.extend(time_size(&job, &configs, &progress)?);
     }
     progress.finish_and_clear();
@@ -251,6 +258,8 @@ struct Job<'a> {
     size: (u32, u32),
     frames: u32,
     warmup: u32,
+    /// Paced from standard input, each frame reported on standard output ([`BenchArgs::lockstep`]).
+    lockstep: bool,
 }
 
 /// One configuration to time: its settings, and whether they are the defaults.
@@ -274,6 +283,38 @@ struct Timed {
     timeline: Vec<water_ssr::PassTimings>,
 }
 
+impl Timed {
+    /// Keeps one timed frame: its time and, with timestamps, its passes'.
+    fn keep(&mut self, frame_ms: f64, timings: Option<water_ssr::PassTimings>) {
+        self.frames.push(frame_ms);
+        if let Some(timings) = timings {
+            for &(name, ms) in &timings.passes {
+                self.passes.entry(name).or_default().push(ms);
+            }
+            self.timeline.push(timings);
+        }
+    }
+}
+
+/// Renders one frame; its time ([`Run::frame`]) and, with timestamps, its passes'.
+fn render_timed(
+    ctx: &GpuContext,
+    target: &Offscreen,
+    renderer: &mut Renderer,
+    input: &FrameInput,
+) -> anyhow::Result<(f64, Option<water_ssr::PassTimings>)> {
+    let start = std::time::Instant::now();
+    let timings = target.render(ctx, renderer, input)?;
+    let frame_ms = match &timings {
+        Some(timings) => timings.span_ms,
+        None => {
+            ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
+            start.elapsed().as_secs_f64() * 1e3
+        }
+    };
+    Ok((frame_ms, timings))
+}
+
 /// Times every configuration at one size, taking turns frame by frame. A machine's speed can
 /// drift within a run (lavapipe here: by a fifth or more from one minute to the next, see
 /// docs/performance.md), and configurations timed one after the other would then be compared
@@ -287,28 +328,26 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
         timed.push(Timed { renderer, frames: Vec::new(), passes: BTreeMap::new(), timeline: Vec::new() });
     }
     let target = Offscreen::new(&ctx.device, job.size)?;
-    for i in 0..job.warmup + job.frames {
+    let rounds = job.warmup + job.frames;
+    for i in 0..rounds {
+        if job.lockstep {
+            wait_for_go(i, rounds)?;
+        }
         let input = FrameInput { camera: job.camera, time: i as f32 / 60.0 };
+        let warmup = i < job.warmup;
+        let mut round = Vec::new();
         for (t, c) in timed.iter_mut().zip(configs) {
-            let start = std::time::Instant::now();
-            let timings = target.render(ctx, &mut t.renderer, &input).with_context(|| c.describe(job.size))?;
+            let (frame_ms, timings) = render_timed(ctx, &target, &mut t.renderer, &input).with_context(|| c.describe(job.size))?;
             progress.inc(1);
-            if i < job.warmup {
-                continue;
+            if job.lockstep {
+                round.push(frame_json(job.size, c, frame_ms, timings.as_ref()));
             }
-            match timings {
-                Some(timings) => {
-                    t.frames.push(timings.span_ms);
-                    for &(name, ms) in &timings.passes {
-                        t.passes.entry(name).or_default().push(ms);
-                    }
-                    t.timeline.push(timings);
-                }
-                None => {
-                    ctx.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
-                    t.frames.push(start.elapsed().as_secs_f64() * 1e3);
-                }
+            if !warmup {
+                t.keep(frame_ms, timings);
             }
+        }
+        if job.lockstep {
+            report_round(i, warmup, round)?;
         }
     }
     let mut runs = Vec::with_capacity(configs.len());
@@ -333,6 +372,47 @@ fn time_size(job: &Job<'_>, configs: &[Config], progress: &indicatif::ProgressBa
         });
     }
     Ok(runs)
+}
+
+/// Blocks until the pacing program's line for round `i` (of `rounds`) arrives on standard
+/// input ([`BenchArgs::lockstep`]).
+fn wait_for_go(i: u32, rounds: u32) -> anyhow::Result<()> {
+    let mut line = String::new();
+    let read = std::io::stdin().read_line(&mut line).context("--lockstep: cannot read standard input")?;
+    if read == 0 {
+        anyhow::bail!("--lockstep: standard input ended before round {} of {rounds} (one line per round)", i + 1);
+    }
+    Ok(())
+}
+
+/// One frame of one configuration, for [`report_round`]: its configuration, its time as in
+/// [`Run::frame`], and its passes (summed by name; empty and `between_passes` null without
+/// timestamps).
+fn frame_json(size: (u32, u32), c: &Config, frame_ms: f64, timings: Option<&water_ssr::PassTimings>) -> serde_json::Value {
+    let s = &c.settings;
+    let mut passes = BTreeMap::<&str, f64>::new();
+    for &(name, ms) in timings.map_or(&[][..], |t| &t.passes[..]) {
+        *passes.entry(name).or_default() += ms;
+    }
+    serde_json::json!({
+        "method": s.method.name(),
+        "width": size.0,
+        "height": size.1,
+        "trace_res": s.resolution.name(),
+        "fallback": s.fallback.name(),
+        "frame": frame_ms,
+        "passes": passes,
+        "between_passes": timings.map(|t| t.span_ms - t.total_ms()),
+    })
+}
+
+/// One round (every configuration's frame) as one JSON line on standard output, flushed at
+/// once ([`BenchArgs::lockstep`]).
+fn report_round(round: u32, warmup: bool, frames: Vec<serde_json::Value>) -> anyhow::Result<()> {
+    use std::io::Write;
+    let line = serde_json::json!({ "round": round, "warmup": warmup, "frames": frames });
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{line}").and_then(|()| out.flush()).context("--lockstep: cannot write standard output")
 }
 
 /// Per timed frame, its span less its passes' sum; `None` without timestamps.
