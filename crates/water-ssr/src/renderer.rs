@@ -24,10 +24,10 @@ pub enum FramePass {
     Clip,
     /// The planar reflection probe (only cleared unless the fallback is planar).
     Probe,
+    /// The min-depth pyramid of the scene's depth (empty unless the method is Hi-Z).
+    Pyramid,
     /// The water mesh into position, normal and depth.
     WaterSurface,
-    /// The min-depth pyramid (empty unless the method is Hi-Z).
-    Pyramid,
     /// The reflection trace.
     Trace,
     /// The half-resolution trace's upsample (empty at full resolution).
@@ -49,8 +49,8 @@ impl FramePass {
         FramePass::Boat,
         FramePass::Clip,
         FramePass::Probe,
-        FramePass::WaterSurface,
         FramePass::Pyramid,
+        FramePass::WaterSurface,
         FramePass::Trace,
         FramePass::Upsample,
         FramePass::Retrace,
@@ -280,7 +280,7 @@ impl Renderer {
         );
 
         // boat -> scene colour, normal, depth; cap -> clip depth; mirrored boat -> probe;
-        // water surface -> position, normal, depth; scene depth -> pyramid;
+        // scene depth -> pyramid; water surface -> position, normal, depth;
         // (pyramid, scene normal, water surface) -> trace -> hit texture (-> upsample -> retrace);
         // (hit texture, scene colour, probe, sky) -> water shading -> output;
         // sky -> output where the water's depth is empty; boat -> output.
@@ -308,8 +308,8 @@ impl Renderer {
 
         let debug = t.debug.as_ref().map(|d| (&d.reflection.view, &d.aux.view));
         let water =
-            [FramePass::WaterSurface, FramePass::Pyramid, FramePass::Trace, FramePass::Upsample, FramePass::Retrace, FramePass::WaterShade];
-        let [surface, pyramid, trace, upsample, retrace, shade] = water.map(|p| q(p, encoder));
+            [FramePass::Pyramid, FramePass::WaterSurface, FramePass::Trace, FramePass::Upsample, FramePass::Retrace, FramePass::WaterShade];
+        let [pyramid, surface, trace, upsample, retrace, shade] = water.map(|p| q(p, encoder));
         let timestamps = WaterTimestamps {
             surface: surface.render_pass_timestamp_writes(),
             ssr: SsrTimestamps {
@@ -321,7 +321,7 @@ impl Renderer {
             shade: shade.render_pass_timestamp_writes(),
         };
         self.water.record(encoder, &self.water_bindings, &WaterTargets { color: output, depth: &t.output_depth.view, debug }, timestamps);
-        for query in [surface, pyramid, trace, upsample, retrace, shade] {
+        for query in [pyramid, surface, trace, upsample, retrace, shade] {
             profiler.end(encoder, query);
         }
         // After the water, so that it shades only what the water left (the whole output is

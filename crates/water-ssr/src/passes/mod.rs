@@ -11,7 +11,7 @@ pub mod water;
 pub use boat::BoatPass;
 pub use planar::{PlanarProbePass, ProbeFrame, ProbeTargets};
 pub use sky::SkyPass;
-pub use ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TriangleBuffers, PLACEMENT_BYTES};
+pub use ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TraceTimestamps, TriangleBuffers, PLACEMENT_BYTES};
 pub use water::{ProbeViews, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
 
 pub(crate) fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str) -> wgpu::Buffer {

@@ -161,6 +161,17 @@ pub struct SsrTimestamps<'a> {
     pub retrace: Option<wgpu::RenderPassTimestampWrites<'a>>,
 }
 
+/// Timestamps of the passes [`SsrPass::record_trace`] records (an [`SsrTimestamps`] less the
+/// pyramid's).
+pub struct TraceTimestamps<'a> {
+    /// The trace.
+    pub trace: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// The upsample (an empty pass at full resolution, so that its timestamps exist).
+    pub upsample: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// The retrace of the pixels the upsample marked (empty at full resolution).
+    pub retrace: Option<wgpu::RenderPassTimestampWrites<'a>>,
+}
+
 /// One method's pipelines: the trace into the full-resolution targets, after the
 /// classification that marks where it runs, or into [`HalfTargets`]; the upsample from
 /// those, after the same classification, which marks the pixels it cannot blend in
@@ -557,12 +568,26 @@ impl SsrPass {
     /// cleared: they keep whatever they held, for a reader that reads only the marked ones
     /// (clearing them cost about 2.5 ms a frame at 1280x720 on llvmpipe).
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>, misses: Misses) {
+        let SsrTimestamps { pyramid, trace, upsample, retrace } = timestamps;
+        self.record_pyramid(encoder, targets, pyramid);
+        self.record_trace(encoder, targets, TraceTimestamps { trace, upsample, retrace }, misses);
+    }
+
+    /// Records the pyramid alone (built only for Hi-Z; an empty pass carrying the timestamps
+    /// otherwise): it reads only the scene's depth, so it may come before the water's
+    /// surface, as [`crate::passes::WaterPass`] records it.
+    pub fn record_pyramid(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &SsrTargets,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
         match (&self.pyramid, &targets.pyramid) {
             (Some(pass), Some(pyramid)) if self.enabled && self.method == TraceMethod::HiZ => {
-                pass.record(encoder, pyramid, timestamps.pyramid);
+                pass.record(encoder, pyramid, timestamps);
             }
             (Some(_), _) => {
-                if let Some(timestamps) = timestamps.pyramid {
+                if let Some(timestamps) = timestamps {
                     drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("SsrPass::no_pyramid"),
                         timestamp_writes: Some(timestamps),
@@ -571,7 +596,7 @@ impl SsrPass {
             }
             // No compute passes at all: an empty render pass carries the timestamps.
             (None, _) => {
-                if let Some(t) = timestamps.pyramid {
+                if let Some(t) = timestamps {
                     let timestamps = wgpu::RenderPassTimestampWrites {
                         query_set: t.query_set,
                         beginning_of_pass_write_index: t.beginning_of_pass_write_index,
@@ -588,6 +613,11 @@ impl SsrPass {
                 }
             }
         }
+    }
+
+    /// Records the trace and, at half resolution, the upsample and the retrace, after
+    /// [`Self::record_pyramid`] and the water's surface ([`Self::record`]).
+    pub fn record_trace(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: TraceTimestamps<'_>, misses: Misses) {
         let pipelines = self.pipelines.get(self.method);
         let half = self.traces_at_half();
         let clear = Some(wgpu::Color::TRANSPARENT);

@@ -13,7 +13,7 @@ use shade::{ShadeInputs, ShadeTargets, WaterShadePass};
 use surface::{SurfaceGroups, SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
-use crate::passes::ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
+use crate::passes::ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TraceTimestamps};
 use crate::passes::WaterRows;
 use crate::scene::{BoatMaterial, MeshView};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
@@ -219,7 +219,10 @@ impl WaterPass {
         self.shade.prepare(queue, &camera, &LightUniform::new(frame.sun, frame.sky), &shading, frame.probe, rows);
     }
 
-    /// Records the surface, the trace and the shading over `targets.color`.
+    /// Records the pyramid, the surface, the trace and the shading over `targets.color`. The
+    /// pyramid reads only the scene's depth and comes first: before the surface, the frame
+    /// took 3.1 ms less at 1280x720 on llvmpipe (95% interval 1.1-4.8 ms of 134, paired
+    /// frame by frame; no difference at 640x360: `docs/performance.md`).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -229,10 +232,12 @@ impl WaterPass {
     ) {
         let surface =
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
+        let SsrTimestamps { pyramid, trace, upsample, retrace } = timestamps.ssr;
+        self.ssr.record_pyramid(encoder, &bindings.ssr, pyramid);
         self.surface.record(encoder, &bindings.surface_groups, &surface, timestamps.surface);
         // The shading reads the hit only where the trace's mask is marked (`hit_mask`), or, at
         // half resolution, everywhere, where the trace clears it whatever `misses` says.
-        self.ssr.record(encoder, &bindings.ssr, timestamps.ssr, Misses::Unwritten);
+        self.ssr.record_trace(encoder, &bindings.ssr, TraceTimestamps { trace, upsample, retrace }, Misses::Unwritten);
         let shade = ShadeTargets {
             water: targets.depth,
             mask: &bindings.shade_mask.view,
