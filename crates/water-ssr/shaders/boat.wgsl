@@ -1,5 +1,5 @@
-// boat.wgsl: the opaque boat, drawn into the offscreen scene target (with its normals) and
-// over the water (docs/method.md, "Passes").
+// boat.wgsl: the opaque boat, drawn into the offscreen scene target (with its normals), whose
+// colour the overlay then copies over the water (overlay.wgsl; docs/method.md, "Passes").
 // Blinn-Phong (report, "Background": I_S = k_S M_S I_L (n.h)^m) plus Lambert and ambient,
 // two-sided because the open hull is seen from both sides. `vs_clip` draws the hull's
 // opening into the water-clip depth so that no water is drawn inside the boat.
@@ -77,11 +77,6 @@ fn lit(in: VertexOutput) -> vec4<f32> {
     let l = light.sun_dir.xyz;
     let diffuse = albedo * (light.ambient.rgb + light.sun_color.rgb * max(dot(n, l), 0.0));
     return vec4<f32>(diffuse + blinn_phong_specular(n, v, l, light.sun_color.rgb, boat.material.x, boat.material.y), 1.0);
-}
-
-@fragment
-fn fs_main(in: VertexOutput) -> @location(0) vec4<f32> {
-    return lit(in);
 }
 
 struct SceneOutput {

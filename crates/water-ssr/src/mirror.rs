@@ -38,7 +38,7 @@ pub fn render_planar_mirror(
     let depth = Target::new(&ctx.device, "mirror::depth", size, DEPTH_FORMAT);
     let normal = Target::new(&ctx.device, "mirror::normal", size, NORMAL_FORMAT);
     let triangle = Target::new(&ctx.device, "mirror::triangle", size, TRIANGLE_FORMAT);
-    let pass = BoatPass::new(&ctx.device, &ctx.queue, &scene.boat, &Mesh::default(), SCENE_COLOR_FORMAT);
+    let pass = BoatPass::new(&ctx.device, &ctx.queue, &scene.boat, &Mesh::default());
     let boat = BoatUniform::new(scene.boat_transform(t), camera, &scene.material, Some(plane));
     pass.prepare(&ctx.queue, &CameraUniform::new(camera, size.0, size.1), &LightUniform::new(&scene.sun, &scene.sky), &boat);
     let mut encoder = ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("mirror::encoder") });

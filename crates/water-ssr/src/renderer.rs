@@ -6,8 +6,8 @@ use crate::camera::Camera;
 use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
 use crate::passes::{
-    BoatPass, PlanarProbePass, ProbeFrame, ProbeTargets, ProbeViews, SceneTriangles, SkyPass, SsrTimestamps, WaterBindings, WaterFrame,
-    WaterInputs, WaterPass, WaterTargets, WaterTimestamps,
+    BoatPass, OverlayInputs, OverlayPass, PlanarProbePass, ProbeFrame, ProbeTargets, ProbeViews, SceneTriangles, SkyPass, SsrTimestamps,
+    WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps,
 };
 use crate::scene::{MeshView, Scene};
 use crate::settings::{Fallback, SkySettings, SsrSettings, SunSettings, WaterSettings};
@@ -39,7 +39,7 @@ pub enum FramePass {
     WaterShade,
     /// The sky into the output where there is no water.
     Sky,
-    /// The boat over the water.
+    /// The scene's colour over the water.
     Overlay,
 }
 
@@ -128,6 +128,9 @@ pub struct Renderer {
     sky: SkyPass,
     water: WaterPass,
     water_bindings: WaterBindings,
+    overlay: OverlayPass,
+    /// The overlay's bind group over [`Self::targets`].
+    overlay_group: wgpu::BindGroup,
     profiler: FrameProfiler,
 }
 
@@ -143,14 +146,32 @@ impl Renderer {
         }
         let (device, queue) = (ctx.device.clone(), ctx.queue.clone());
         let targets = SceneTargets::new(&device, config.size, config.debug_outputs)?;
-        let boat = BoatPass::new(&device, &queue, &scene.boat, &scene.water_clip, config.output_format);
+        let boat = BoatPass::new(&device, &queue, &scene.boat, &scene.water_clip);
         let probe = PlanarProbePass::new(&device, &boat);
         let probe_targets = ProbeTargets::new(&device, config.size, &ssr);
         let sky = SkyPass::new(&device, &queue, &scene.sky, &scene.sun, config.output_format);
         let water = WaterPass::new(&device, &queue, config.output_format);
         let water_bindings = bind_water(&device, &water, &targets, &sky, &boat, &probe_targets);
+        let overlay = OverlayPass::new(&device, config.output_format);
+        let overlay_group = bind_overlay(&device, &overlay, &targets);
         let profiler = FrameProfiler::new(&device);
-        Ok(Self { device, queue, config, scene, ssr, targets, boat, probe, probe_targets, sky, water, water_bindings, profiler })
+        Ok(Self {
+            device,
+            queue,
+            config,
+            scene,
+            ssr,
+            targets,
+            boat,
+            probe,
+            probe_targets,
+            sky,
+            water,
+            water_bindings,
+            overlay,
+            overlay_group,
+            profiler,
+        })
     }
 
     /// Recreates the size-dependent targets (dropping the old ones); a zero size is refused
@@ -162,6 +183,7 @@ impl Renderer {
         self.targets = SceneTargets::new(&self.device, size, self.config.debug_outputs)?;
         self.probe_targets = ProbeTargets::new(&self.device, size, &self.ssr);
         self.water_bindings = bind_water(&self.device, &self.water, &self.targets, &self.sky, &self.boat, &self.probe_targets);
+        self.overlay_group = bind_overlay(&self.device, &self.overlay, &self.targets);
         self.config.size = size;
         Ok(())
     }
@@ -248,6 +270,7 @@ impl Renderer {
         let bounds = scene.boat.bounds();
         self.boat.prepare(&self.queue, &camera, &light, &BoatUniform::new(model, &frame.camera, &scene.material, None));
         self.sky.prepare(&self.queue, &camera);
+        self.overlay.prepare(frame.camera.projection(w as f32 / h as f32) * frame.camera.view() * model, bounds, (w, h));
         let probe = self.probe.prepare(
             &self.queue,
             &ProbeFrame {
@@ -331,7 +354,7 @@ impl Renderer {
         profiler.end(encoder, query);
 
         let query = q(FramePass::Overlay, encoder);
-        self.boat.record_overlay(encoder, output, &t.output_depth.view, query.render_pass_timestamp_writes());
+        self.overlay.record(encoder, &self.overlay_group, output, query.render_pass_timestamp_writes());
         profiler.end(encoder, query);
         self.profiler.resolve(encoder);
     }
@@ -368,6 +391,15 @@ fn far_view_depth(camera: &Camera, model: glam::Mat4, bounds: Option<(glam::Vec3
     let to_view = camera.view() * model;
     let corner = |i: u32| glam::Vec3::select(glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0), hi, lo);
     (0..8).map(|i| -to_view.transform_point3(corner(i)).z).reduce(f32::max)
+}
+
+fn bind_overlay(device: &wgpu::Device, overlay: &OverlayPass, targets: &SceneTargets) -> wgpu::BindGroup {
+    let inputs = OverlayInputs {
+        scene_color: &targets.scene_color.view,
+        scene_depth: &targets.scene_depth.view,
+        water_depth: &targets.output_depth.view,
+    };
+    overlay.bind(device, &inputs)
 }
 
 fn bind_water(

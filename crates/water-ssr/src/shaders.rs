@@ -21,6 +21,8 @@ pub const BOAT_SCENE_IDS: &str = include_str!("../shaders/boat_scene_ids.wgsl");
 pub const FULLSCREEN: &str = include_str!("../shaders/fullscreen.wgsl");
 /// The skybox pass.
 pub const SKY: &str = include_str!("../shaders/sky.wgsl");
+/// The scene's colour over the water.
+pub const OVERLAY: &str = include_str!("../shaders/overlay.wgsl");
 /// The water mesh's vertices from the vertex index.
 pub const WATER_MESH: &str = include_str!("../shaders/water_mesh.wgsl");
 /// The water surface pass: position and normal targets.
@@ -137,6 +139,13 @@ pub fn planar_probe_module() -> String {
 /// Complete module source of the planar probe's clear.
 pub fn planar_probe_clear_module() -> String {
     module(&[FULLSCREEN, PLANAR_PROBE_CLEAR])
+}
+
+/// Complete module source of the overlay pass (the scene's colour over the water) for a
+/// device of `caps`.
+pub fn overlay_module(caps: &Capabilities) -> String {
+    let depth = depth_reads(caps.float_depth, crate::passes::overlay::DEPTH_SAMPLER);
+    module(&[&depth, FULLSCREEN, OVERLAY])
 }
 
 /// Complete module source of the sky pass.
@@ -258,6 +267,7 @@ pub fn all_modules() -> Vec<(String, String)> {
     ];
     for (suffix, caps) in [("", &full), ("_float_depth", &gl)] {
         all.push((format!("water_surface{suffix}"), water_surface_module(caps)));
+        all.push((format!("overlay{suffix}"), overlay_module(caps)));
         all.push((format!("water_shade{suffix}"), water_shade_module(false, caps)));
         all.push((format!("water_shade_probe{suffix}"), water_shade_module(true, caps)));
         all.push((format!("pyramid{suffix}"), pyramid_module(caps)));
@@ -286,6 +296,7 @@ pub fn no_compute_modules() -> Vec<(String, String)> {
         ("water_shade".to_owned(), water_shade_module(false, &caps)),
         ("water_shade_probe".to_owned(), water_shade_module(true, &caps)),
         ("debug_view".to_owned(), debug_view_module(&caps)),
+        ("overlay".to_owned(), overlay_module(&caps)),
     ];
     for m in caps.methods() {
         all.push((format!("ssr_trace_{}", m.name()), ssr_trace_module(m, &caps)));

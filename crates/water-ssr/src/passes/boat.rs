@@ -163,7 +163,6 @@ pub struct BoatPass {
     boat: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     scene_pipeline: wgpu::RenderPipeline,
-    overlay_pipeline: wgpu::RenderPipeline,
     clip_pipeline: wgpu::RenderPipeline,
     mesh: Option<GpuMesh>,
     clip: Option<GpuMesh>,
@@ -206,9 +205,9 @@ const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2];
 
 impl BoatPass {
-    /// Pipelines for the scene target and for `output_format`, buffers for the meshes and
-    /// the boat's textures (uploaded through `queue`).
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, mesh: &Mesh, clip: &Mesh, output_format: wgpu::TextureFormat) -> Self {
+    /// Pipelines for the scene target and the clip cap, buffers for the meshes and the boat's
+    /// textures (uploaded through `queue`).
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, mesh: &Mesh, clip: &Mesh) -> Self {
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
         // Triangle ids serve only the exact test, which reads the mesh from storage buffers.
         let capabilities = crate::context::Capabilities::of(device);
@@ -287,7 +286,6 @@ impl BoatPass {
                 &[opaque(SCENE_COLOR_FORMAT), opaque(NORMAL_FORMAT), opaque(TRIANGLE_FORMAT)],
                 "fs_scene",
             ),
-            overlay_pipeline: pipeline("BoatPass::overlay_pipeline", &[opaque(output_format)], "fs_main"),
             clip_pipeline: pipeline("BoatPass::clip_pipeline", &[], ""),
             mesh: GpuMesh::new(device, mesh, "BoatPass::mesh", storage_usage(capabilities)),
             clip: GpuMesh::new(device, clip, "BoatPass::clip", wgpu::BufferUsages::empty()),
@@ -397,26 +395,6 @@ impl BoatPass {
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         self.record(encoder, "BoatPass::clip", &self.clip_pipeline, self.clip.as_ref(), &[], depth_attachment(depth, true), timestamps);
-    }
-
-    /// Draws the boat over the existing `color` (output format), depth-tested
-    /// against the water's `depth`.
-    pub fn record_overlay(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        color: &wgpu::TextureView,
-        depth: &wgpu::TextureView,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        self.record(
-            encoder,
-            "BoatPass::overlay",
-            &self.overlay_pipeline,
-            self.mesh.as_ref(),
-            &[color_attachment(color, None)],
-            depth_attachment(depth, false),
-            timestamps,
-        );
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -3,16 +3,41 @@
 
 pub mod boat;
 pub mod debug_view;
+pub mod overlay;
 pub mod planar;
 pub mod sky;
 pub mod ssr;
 pub mod water;
 
 pub use boat::BoatPass;
+pub use overlay::{OverlayInputs, OverlayPass};
 pub use planar::{PlanarProbePass, ProbeFrame, ProbeTargets};
 pub use sky::SkyPass;
 pub use ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TraceTimestamps, TriangleBuffers, PLACEMENT_BYTES};
 pub use water::{ProbeViews, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps};
+
+/// The eight corners of the box from `lo` to `hi`.
+pub(crate) fn box_corners((lo, hi): (glam::Vec3, glam::Vec3)) -> [glam::Vec3; 8] {
+    std::array::from_fn(|i| glam::Vec3::new([lo.x, hi.x][i & 1], [lo.y, hi.y][(i >> 1) & 1], [lo.z, hi.z][(i >> 2) & 1]))
+}
+
+/// The image of the box `bounds` through `view_proj` on a target of `size`: the smallest and
+/// largest texel coordinates (x right, y down; not clamped to the target) of its corners;
+/// `None` when a corner lies at or behind the eye, where the image is unbounded.
+pub(crate) fn box_on_screen(view_proj: glam::Mat4, bounds: (glam::Vec3, glam::Vec3), size: (u32, u32)) -> Option<(glam::Vec2, glam::Vec2)> {
+    let scale = glam::Vec2::new(size.0 as f32, size.1 as f32);
+    let (mut lo, mut hi) = (glam::Vec2::splat(f32::INFINITY), glam::Vec2::splat(f32::NEG_INFINITY));
+    for corner in box_corners(bounds) {
+        let clip = view_proj * corner.extend(1.0);
+        if clip.w <= 1e-4 {
+            return None;
+        }
+        let texel = glam::Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w) * scale;
+        lo = lo.min(texel);
+        hi = hi.max(texel);
+    }
+    Some((lo, hi))
+}
 
 pub(crate) fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
@@ -135,6 +160,9 @@ pub(crate) enum Coverage {
     /// Every pixel the scissor rectangle leaves, writing the far plane: a clear of part of a
     /// target.
     Clears,
+    /// Every pixel the scissor rectangle leaves, with no depth attachment: the fragment
+    /// shader alone decides (by discarding).
+    Everywhere,
 }
 
 /// A full-screen triangle pipeline (`vs_main` draws it from the vertex index) writing
@@ -171,13 +199,14 @@ pub(crate) fn fullscreen_pipeline_with(
         layout: Some(layout),
         vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: options.clone(), buffers: &[] },
         primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: Some(match coverage {
-            Coverage::Depth => depth_state(wgpu::CompareFunction::Greater, false),
-            Coverage::Unmarked => depth_state(wgpu::CompareFunction::LessEqual, false),
-            Coverage::Unmarks => depth_state(wgpu::CompareFunction::Greater, true),
-            Coverage::Clears => depth_state(wgpu::CompareFunction::Always, true),
-            Coverage::Marks => depth_state(wgpu::CompareFunction::Always, true),
-        }),
+        depth_stencil: match coverage {
+            Coverage::Depth => Some(depth_state(wgpu::CompareFunction::Greater, false)),
+            Coverage::Unmarked => Some(depth_state(wgpu::CompareFunction::LessEqual, false)),
+            Coverage::Unmarks => Some(depth_state(wgpu::CompareFunction::Greater, true)),
+            Coverage::Clears => Some(depth_state(wgpu::CompareFunction::Always, true)),
+            Coverage::Marks => Some(depth_state(wgpu::CompareFunction::Always, true)),
+            Coverage::Everywhere => None,
+        },
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState { module, entry_point: Some(fragment), compilation_options: options, targets }),
         multiview_mask: None,

@@ -135,17 +135,9 @@ impl ProbeRegion {
     /// texels.
     pub fn of_box(view_proj: Mat4, bounds: (Vec3, Vec3), size: (u32, u32)) -> Self {
         let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
-        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-        for corner in box_corners(bounds) {
-            let clip = view_proj * corner.extend(1.0);
-            // A corner at or behind the eye: the box's image is unbounded.
-            if clip.w <= 1e-4 {
-                return Self::whole(size);
-            }
-            let texel = Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w) * Vec2::new(w, h);
-            lo = lo.min(texel);
-            hi = hi.max(texel);
-        }
+        let Some((lo, hi)) = super::box_on_screen(view_proj, bounds, (size.0.max(1), size.1.max(1))) else {
+            return Self::whole(size);
+        };
         let grow =
             |by: f32| (((lo - by).floor()).max(Vec2::ZERO).min(Vec2::new(w, h)), ((hi + by).ceil()).max(Vec2::ZERO).min(Vec2::new(w, h)));
         let (read_lo, read_hi) = grow(1.0);
@@ -351,7 +343,7 @@ pub fn probe_projection(camera: &Camera, aspect: f32, ndc_scale: (f32, f32)) -> 
 /// above the floor.
 pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3), floor: f32) -> Option<(Vec3, Vec3)> {
     let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for c in box_corners(bounds) {
+    for c in super::box_corners(bounds) {
         let c = model.transform_point3(c);
         min = min.min(c);
         max = max.max(c);
@@ -365,10 +357,6 @@ pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3), floor: f32) -> Option<(Ve
 }
 
 /// The eight corners of the box `(min, max)`.
-fn box_corners((lo, hi): (Vec3, Vec3)) -> [Vec3; 8] {
-    std::array::from_fn(|i| Vec3::new([lo.x, hi.x][i & 1], [lo.y, hi.y][(i >> 1) & 1], [lo.z, hi.z][(i >> 2) & 1]))
-}
-
 #[cfg(test)]
 mod tests {
     use glam::Vec4;
@@ -397,7 +385,7 @@ mod tests {
         let region = ProbeRegion::of_box(view_proj, bounds, size);
         let [x, y, w, h] = region.clear;
         assert!(x + w <= size.0 && y + h <= size.1 && w < size.0 && h < size.1, "{region:?}");
-        for (i, corner) in box_corners(bounds).into_iter().enumerate() {
+        for (i, corner) in crate::passes::box_corners(bounds).into_iter().enumerate() {
             let clip = view_proj * corner.extend(1.0);
             let uv = Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
             // The lookup's region holds the corner's image, and the cleared texels a texel

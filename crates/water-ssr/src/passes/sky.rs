@@ -3,7 +3,9 @@
 
 use wgpu::util::DeviceExt;
 
-use super::{color_attachment, linear_sampler, sampler_entry, texture_entry, uniform_buffer, uniform_entry};
+use super::{
+    color_attachment, fullscreen_pipeline, linear_sampler, opaque, sampler_entry, texture_entry, uniform_buffer, uniform_entry, Coverage,
+};
 use crate::settings::{SkySettings, SunSettings};
 use crate::uniforms::CameraUniform;
 
@@ -47,29 +49,10 @@ impl SkyPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("SkyPass::pipeline"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            // On the far plane, passing "less or equal" only where the water left the depth
-            // cleared: the sky costs nothing under the water.
-            depth_stencil: Some(super::depth_state(wgpu::CompareFunction::LessEqual, false)),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(output_format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        // On the far plane, passing "less or equal" only where the water left the depth
+        // cleared: the sky costs nothing under the water.
+        let targets = [opaque(output_format)];
+        let pipeline = fullscreen_pipeline(device, "SkyPass::pipeline", &pipeline_layout, &module, "fs_main", &targets, Coverage::Unmarked);
         Self { camera, layout, sampler, cube_view, bind_group, pipeline }
     }
 
