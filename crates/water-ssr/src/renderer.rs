@@ -7,7 +7,7 @@ use crate::context::GpuContext;
 use crate::error::{RendererError, SettingsError, SizeError};
 use crate::passes::{
     BoatPass, OverlayInputs, OverlayPass, PlanarProbePass, ProbeFrame, ProbeTargets, ProbeViews, SceneTriangles, SkyPass, SsrTimestamps,
-    WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps,
+    TraceTimestamps, WaterBindings, WaterFrame, WaterInputs, WaterPass, WaterTargets, WaterTimestamps,
 };
 use crate::scene::{MeshView, Scene};
 use crate::settings::{Fallback, SkySettings, SsrSettings, SunSettings, WaterSettings};
@@ -337,9 +337,11 @@ impl Renderer {
             surface: surface.render_pass_timestamp_writes(),
             ssr: SsrTimestamps {
                 pyramid: pyramid.compute_pass_timestamp_writes(),
-                trace: trace.render_pass_timestamp_writes(),
-                upsample: upsample.render_pass_timestamp_writes(),
-                retrace: retrace.render_pass_timestamp_writes(),
+                tracing: TraceTimestamps {
+                    trace: trace.render_pass_timestamp_writes(),
+                    upsample: upsample.render_pass_timestamp_writes(),
+                    retrace: retrace.render_pass_timestamp_writes(),
+                },
             },
             shade: shade.render_pass_timestamp_writes(),
         };

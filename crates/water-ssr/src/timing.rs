@@ -18,6 +18,11 @@ impl PassTimings {
     pub fn total_ms(&self) -> f64 {
         self.passes.iter().map(|p| p.1).sum()
     }
+
+    /// The span less the passes' sum: the time between and around the timed passes.
+    pub fn between_ms(&self) -> f64 {
+        self.span_ms - self.total_ms()
+    }
 }
 
 /// Per-pass GPU timestamps through [`wgpu_profiler`]: one pass query per timed pass, resolved

@@ -21,7 +21,8 @@ fn poses() -> [(&'static str, Camera, usize); 5] {
         ("at the edge", Camera { eye: Vec3::new(0.0, 2.5, 14.0), target: Vec3::new(5.5, 0.5, 0.0), ..base }, 100),
         // The eye inside the boat's box, above the deck: corners behind the eye.
         ("inside the box", Camera { eye: Vec3::new(0.5, 1.2, 0.0), target: Vec3::new(-3.0, 0.2, 0.4), ..base }, 1000),
-        // Looking away: nothing of the boat on screen.
+        // Looking away: nothing of the boat on screen, so nothing to compare; the pose checks
+        // that the pass records cleanly with no rectangle (`assert_clean`).
         ("behind", Camera { eye: Vec3::new(0.0, 2.5, 10.0), target: Vec3::new(0.0, 1.0, 30.0), ..base }, 0),
     ]
 }

@@ -402,7 +402,7 @@ fn frame_json(size: (u32, u32), c: &Config, frame_ms: f64, timings: Option<&wate
         "fallback": s.fallback.name(),
         "frame": frame_ms,
         "passes": passes,
-        "between_passes": timings.map(|t| t.span_ms - t.total_ms()),
+        "between_passes": timings.map(water_ssr::PassTimings::between_ms),
     })
 }
 
@@ -417,7 +417,7 @@ fn report_round(round: u32, warmup: bool, frames: Vec<serde_json::Value>) -> any
 
 /// Per timed frame, its span less its passes' sum; `None` without timestamps.
 fn between_passes(timeline: &[water_ssr::PassTimings]) -> Option<Stats> {
-    let between: Vec<f64> = timeline.iter().map(|t| t.span_ms - t.total_ms()).collect();
+    let between: Vec<f64> = timeline.iter().map(water_ssr::PassTimings::between_ms).collect();
     (!between.is_empty()).then(|| Stats::of(&between))
 }
 

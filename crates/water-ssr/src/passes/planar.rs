@@ -356,7 +356,6 @@ pub fn mirrored_box(model: Mat4, bounds: (Vec3, Vec3), floor: f32) -> Option<(Ve
     Some((Vec3::new(min.x, mirror(max.y), min.z), Vec3::new(max.x, mirror(min.y.max(floor)), max.z)))
 }
 
-/// The eight corners of the box `(min, max)`.
 #[cfg(test)]
 mod tests {
     use glam::Vec4;

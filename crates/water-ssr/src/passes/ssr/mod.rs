@@ -153,16 +153,12 @@ pub struct HalfTargets {
 pub struct SsrTimestamps<'a> {
     /// The pyramid build (compute).
     pub pyramid: Option<wgpu::ComputePassTimestampWrites<'a>>,
-    /// The trace.
-    pub trace: Option<wgpu::RenderPassTimestampWrites<'a>>,
-    /// The upsample (an empty pass at full resolution, so that its timestamps exist).
-    pub upsample: Option<wgpu::RenderPassTimestampWrites<'a>>,
-    /// The retrace of the pixels the upsample marked (empty at full resolution).
-    pub retrace: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// The passes after the water's surface ([`SsrPass::record_trace`]).
+    pub tracing: TraceTimestamps<'a>,
 }
 
-/// Timestamps of the passes [`SsrPass::record_trace`] records (an [`SsrTimestamps`] less the
-/// pyramid's).
+/// Timestamps of the passes [`SsrPass::record_trace`] records.
+#[derive(Default)]
 pub struct TraceTimestamps<'a> {
     /// The trace.
     pub trace: Option<wgpu::RenderPassTimestampWrites<'a>>,
@@ -568,9 +564,8 @@ impl SsrPass {
     /// cleared: they keep whatever they held, for a reader that reads only the marked ones
     /// (clearing them cost about 2.5 ms a frame at 1280x720 on llvmpipe).
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder, targets: &SsrTargets, timestamps: SsrTimestamps<'_>, misses: Misses) {
-        let SsrTimestamps { pyramid, trace, upsample, retrace } = timestamps;
-        self.record_pyramid(encoder, targets, pyramid);
-        self.record_trace(encoder, targets, TraceTimestamps { trace, upsample, retrace }, misses);
+        self.record_pyramid(encoder, targets, timestamps.pyramid);
+        self.record_trace(encoder, targets, timestamps.tracing, misses);
     }
 
     /// Records the pyramid alone (built only for Hi-Z; an empty pass carrying the timestamps

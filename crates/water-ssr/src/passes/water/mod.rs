@@ -13,7 +13,7 @@ use shade::{ShadeInputs, ShadeTargets, WaterShadePass};
 use surface::{SurfaceGroups, SurfaceTargets, WaterSurfacePass};
 
 use crate::camera::Camera;
-use crate::passes::ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps, TraceTimestamps};
+use crate::passes::ssr::{Misses, SceneTriangles, SsrInputs, SsrPass, SsrTargets, SsrTimestamps};
 use crate::passes::WaterRows;
 use crate::scene::{BoatMaterial, MeshView};
 use crate::settings::{SkySettings, SsrSettings, SunSettings, WaterSettings};
@@ -232,12 +232,11 @@ impl WaterPass {
     ) {
         let surface =
             SurfaceTargets { position: &bindings.surface_position.view, normal: &bindings.surface_normal.view, depth: targets.depth };
-        let SsrTimestamps { pyramid, trace, upsample, retrace } = timestamps.ssr;
-        self.ssr.record_pyramid(encoder, &bindings.ssr, pyramid);
+        self.ssr.record_pyramid(encoder, &bindings.ssr, timestamps.ssr.pyramid);
         self.surface.record(encoder, &bindings.surface_groups, &surface, timestamps.surface);
         // The shading reads the hit only where the trace's mask is marked (`hit_mask`), or, at
         // half resolution, everywhere, where the trace clears it whatever `misses` says.
-        self.ssr.record_trace(encoder, &bindings.ssr, TraceTimestamps { trace, upsample, retrace }, Misses::Unwritten);
+        self.ssr.record_trace(encoder, &bindings.ssr, timestamps.ssr.tracing, Misses::Unwritten);
         let shade = ShadeTargets {
             water: targets.depth,
             mask: &bindings.shade_mask.view,
